@@ -1,0 +1,15 @@
+# Warnings and sanitizers for every trav target (not for consumers of the installed package).
+add_library(trav_warnings INTERFACE)
+target_compile_options(trav_warnings INTERFACE -Wall -Wextra -Wpedantic -Wno-unused-parameter)
+
+if(TRAV_SANITIZE AND TRAV_TSAN)
+  message(FATAL_ERROR "TRAV_SANITIZE (ASan+UBSan) and TRAV_TSAN cannot be combined")
+endif()
+if(TRAV_SANITIZE)
+  add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+if(TRAV_TSAN)
+  add_compile_options(-fsanitize=thread -fno-omit-frame-pointer)
+  add_link_options(-fsanitize=thread)
+endif()

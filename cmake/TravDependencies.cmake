@@ -1,0 +1,22 @@
+# Third-party packages, all from Debian (scripts/install-deps.sh installs them).
+find_package(Eigen3 3.3 REQUIRED NO_MODULE)
+find_package(ompl 1.5 REQUIRED)
+find_package(OpenCV REQUIRED COMPONENTS core imgproc imgcodecs)
+find_package(yaml-cpp REQUIRED)
+find_package(nlohmann_json 3 REQUIRED)
+find_package(Threads REQUIRED)
+
+# OMPL 1.5.2 ships variables, not a target: wrap them in one so every target links it the same way.
+if(NOT TARGET trav_ompl)
+  add_library(trav_ompl INTERFACE)
+  target_include_directories(trav_ompl SYSTEM INTERFACE ${OMPL_INCLUDE_DIRS})
+  target_link_libraries(trav_ompl INTERFACE ${OMPL_LIBRARIES})
+  set_target_properties(trav_ompl PROPERTIES EXPORT_NAME ompl)
+endif()
+
+# yaml-cpp 0.7 in Debian 12 exports the target 'yaml-cpp'; newer ones 'yaml-cpp::yaml-cpp'.
+if(TARGET yaml-cpp::yaml-cpp)
+  set(TRAV_YAML_TARGET yaml-cpp::yaml-cpp)
+else()
+  set(TRAV_YAML_TARGET yaml-cpp)
+endif()

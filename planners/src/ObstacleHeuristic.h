@@ -1,0 +1,99 @@
+#pragma once
+/// \file
+/// \brief Private: HybridAStar's cost-aware 2D heuristic, a backward A* from the goal over a
+/// PlanarCostGrid that runs lazily, only as far as the queried cells need (the "obstacle heuristic" of
+/// Dolgov et al. 2008 and of nav2's Smac Hybrid-A*, made cost-aware).
+
+#include "trav/curves/PlanarCostGrid.h"
+
+#include <ompl/base/PlannerTerminationCondition.h>
+
+#include <cstddef>
+#include <cstdint>
+#include <vector>
+
+namespace trav::planners::detail
+{
+    /// \brief Lower bounds of the cost-to-goal on an 8-connected planar grid.
+    ///
+    /// Edge (a, b) between 8-neighbours costs cos(pi/8) * L * min(c_a, c_b), L = r or sqrt(2) r [m] the
+    /// distance of the cell centres, c the cells' minimum state costs [cost/m]; edges touching a blocked
+    /// cell do not exist. The factor cos(pi/8) = 1 / max(octile / Euclidean) makes an 8-connected grid path
+    /// between two cell centres never longer than the straight segment between them, and charging the
+    /// cheaper of the two cells lets the grid path pass a cell the continuous path only clips at no extra
+    /// cost, so the grid cost D(cell) does not exceed the cost of a continuous path from the cell centre
+    /// to the goal cell centre through the same cells. lowerBound() subtracts what the two ends within
+    /// their cells can save: (r / sqrt(2)) * (c_cell + c_goal_cell).
+    ///
+    /// The search runs from the goal towards the cell last queried (A* with the consistent heuristic
+    /// cos(pi/8) * r * c_min * octile distance) and resumes, re-aimed at the new cell, whenever an unsettled
+    /// cell is queried; settled values are exact grid distances, whatever the aim was.
+    class ObstacleHeuristic
+    {
+    public:
+        /// \brief Takes the grid (costs < 0 or NaN are read as 0, +inf as blocked).
+        void setGrid(curves::PlanarCostGrid grid);
+        bool empty() const
+        {
+            return size_x_ <= 0 || size_y_ <= 0;
+        }
+        /// \brief True when every cell costs 0 (the heuristic would be 0 everywhere).
+        bool allZero() const
+        {
+            return all_zero_;
+        }
+        /// \brief Starts a new search from the goal position (goal_x, goal_y) [m], aimed at (toward_x,
+        /// toward_y) [m]. False, and every later lowerBound() is 0, when the goal lies outside the grid or in
+        /// a blocked cell.
+        bool reset(double goal_x, double goal_y, double toward_x, double toward_y);
+        /// \brief A lower bound [cost units] of the cost from a state at (x, y) [m] to the goal: 0 outside
+        /// the grid, in a blocked cell or when `ptc` stops the search; +infinity when the grid connects the
+        /// cell to the goal cell by no path of unblocked cells (then no valid continuous path exists).
+        double lowerBound(double x, double y, const ompl::base::PlannerTerminationCondition *ptc);
+        /// \brief Cells settled since reset().
+        std::size_t settledCount() const
+        {
+            return settled_;
+        }
+
+    private:
+        struct Entry
+        {
+            double f;
+            double g;
+            int cell;
+        };
+        struct EntryWorse
+        {
+            bool operator()(const Entry &a, const Entry &b) const
+            {
+                return a.f > b.f || (a.f == b.f && a.g < b.g);
+            }
+        };
+
+        int cellOf(double x, double y) const;
+        double aim(int cell) const;
+        void retarget(int cell);
+        bool expandUntilSettled(int cell, const ompl::base::PlannerTerminationCondition *ptc);
+
+        int size_x_ = 0;
+        int size_y_ = 0;
+        double resolution_ = 0.0;
+        double origin_x_ = 0.0;
+        double origin_y_ = 0.0;
+        std::vector<double> cost_;   // per cell [cost/m], +inf blocked
+        double min_cost_ = 0.0;      // smallest finite cell cost
+        bool all_zero_ = true;
+        double straight_ = 0.0;      // cos(pi/8) * r
+        double diagonal_ = 0.0;      // cos(pi/8) * sqrt(2) r
+
+        bool active_ = false;
+        int goal_cell_ = -1;
+        int target_x_ = 0;
+        int target_y_ = 0;
+        std::vector<double> g_;
+        std::vector<std::uint8_t> closed_;
+        std::vector<Entry> heap_;
+        std::size_t settled_ = 0;
+    };
+}  // namespace trav::planners::detail

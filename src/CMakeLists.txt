@@ -1,0 +1,39 @@
+# trav::core — grid geometry, traversability maps and grid algorithms. Depends on Eigen only.
+add_library(trav_core
+  core/GridGeometry.cpp
+  core/TraversabilityMap.cpp
+  core/GridAlgorithms.cpp
+)
+add_library(trav::core ALIAS trav_core)
+set_target_properties(trav_core PROPERTIES EXPORT_NAME core OUTPUT_NAME trav_core)
+target_include_directories(trav_core PUBLIC
+  $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include>
+  $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
+target_link_libraries(trav_core PUBLIC Eigen3::Eigen PRIVATE $<BUILD_INTERFACE:trav_warnings>)
+
+# trav::io — map files: nav2 map_server YAML + PGM/PNG, trav's recorded maps, MovingAI .map, nav2 cost export.
+add_library(trav_io
+  io/MapServerIO.cpp
+  io/RecordedMapIO.cpp
+  io/MovingAiIO.cpp
+  io/CostmapExport.cpp
+  io/AtomicFile.cpp
+  io/ImageFiles.cpp
+  io/YamlFields.cpp
+)
+add_library(trav::io ALIAS trav_io)
+set_target_properties(trav_io PROPERTIES EXPORT_NAME io OUTPUT_NAME trav_io)
+target_link_libraries(trav_io PUBLIC trav_core PRIVATE opencv_core opencv_imgcodecs ${TRAV_YAML_TARGET}
+  $<BUILD_INTERFACE:trav_warnings>)
+
+# trav::curves — the real planar curve between two states of an OMPL SE(2)/Dubins/Reeds-Shepp space.
+# Depends on OMPL only (and core's error type), so planners can use it without the map layer.
+add_library(trav_curves curves/PlanarCurve.cpp)
+add_library(trav::curves ALIAS trav_curves)
+set_target_properties(trav_curves PROPERTIES EXPORT_NAME curves OUTPUT_NAME trav_curves)
+target_include_directories(trav_curves PUBLIC
+  $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include>
+  $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
+target_link_libraries(trav_curves PUBLIC trav_ompl PRIVATE $<BUILD_INTERFACE:trav_warnings>)
+
+set(TRAV_EXPORTED_TARGETS ${TRAV_EXPORTED_TARGETS} trav_core trav_io trav_curves PARENT_SCOPE)

@@ -1,0 +1,145 @@
+#include "trav/curves/PlanarCurve.h"
+
+#include "trav/core/Error.h"
+
+#include <ompl/base/spaces/DubinsStateSpace.h>
+#include <ompl/base/spaces/ReedsSheppStateSpace.h>
+#include <ompl/base/spaces/SE2StateSpace.h>
+
+#include <algorithm>
+#include <cmath>
+
+namespace trav::curves
+{
+    namespace ob = ompl::base;
+
+    double wrapAngle(double angle)
+    {
+        angle = std::remainder(angle, 2.0 * M_PI);
+        return angle <= -M_PI ? angle + 2.0 * M_PI : angle;
+    }
+
+    namespace
+    {
+        // OMPL 1.5.2 has no getter for the turning radius; distance() is rho times the normalised
+        // curve length, so one non-trivial pair of states gives rho exactly.
+        template <typename Space, typename PathFn>
+        double recoverTurningRadius(const Space &space, PathFn normalisedLength)
+        {
+            ob::State *a = space.allocState();
+            ob::State *b = space.allocState();
+            a->template as<ob::SE2StateSpace::StateType>()->setXY(0.0, 0.0);
+            a->template as<ob::SE2StateSpace::StateType>()->setYaw(0.0);
+            b->template as<ob::SE2StateSpace::StateType>()->setXY(0.0, 1.0);
+            b->template as<ob::SE2StateSpace::StateType>()->setYaw(M_PI);
+            const double rho = space.distance(a, b) / normalisedLength(a, b);
+            space.freeState(a);
+            space.freeState(b);
+            return rho;
+        }
+    }  // namespace
+
+    PlanarCurveModel::PlanarCurveModel(ob::StateSpacePtr space) : space_(std::move(space))
+    {
+        if (!space_)
+            throw InputError("PlanarCurveModel: no state space given");
+        if (const auto *dubins = dynamic_cast<const ob::DubinsStateSpace *>(space_.get()))
+        {
+            kind_ = CurveKind::Dubins;
+            turning_radius_ = recoverTurningRadius(*dubins, [dubins](const ob::State *a, const ob::State *b) {
+                return dubins->dubins(a, b).length();
+            });
+        }
+        else if (const auto *rs = dynamic_cast<const ob::ReedsSheppStateSpace *>(space_.get()))
+        {
+            kind_ = CurveKind::ReedsShepp;
+            turning_radius_ = recoverTurningRadius(*rs, [rs](const ob::State *a, const ob::State *b) {
+                return rs->reedsShepp(a, b).length();
+            });
+        }
+        else if (dynamic_cast<const ob::SE2StateSpace *>(space_.get()) != nullptr)
+            kind_ = CurveKind::Straight;
+        else
+            throw InputError("PlanarCurveModel: state space '" + space_->getName() +
+                             "' is not an SE(2) space (SE2, Dubins or Reeds-Shepp)");
+    }
+
+    Pose2D PlanarCurveModel::pose(const ob::State *state)
+    {
+        const auto *se2 = state->as<ob::SE2StateSpace::StateType>();
+        return {se2->getX(), se2->getY(), se2->getYaw()};
+    }
+
+    double PlanarCurveModel::length(const ob::State *from, const ob::State *to) const
+    {
+        switch (kind_)
+        {
+            case CurveKind::Dubins:
+                return turning_radius_ *
+                       static_cast<const ob::DubinsStateSpace *>(space_.get())->dubins(from, to).length();
+            case CurveKind::ReedsShepp:
+                return turning_radius_ *
+                       static_cast<const ob::ReedsSheppStateSpace *>(space_.get())->reedsShepp(from, to).length();
+            case CurveKind::Straight:
+            default:
+            {
+                const Pose2D a = pose(from);
+                const Pose2D b = pose(to);
+                return std::hypot(b.x - a.x, b.y - a.y);
+            }
+        }
+    }
+
+    void PlanarCurveModel::sample(const ob::State *from, const ob::State *to, double max_step,
+                                  double max_yaw_step, std::vector<Pose2D> &out) const
+    {
+        const double curve_length = length(from, to);
+        const double yaw_change = std::abs(wrapAngle(pose(to).yaw - pose(from).yaw));
+        // Curves turn at most 1/rho per metre, so the arc-length bound also bounds their heading steps;
+        // an SE2 rotation in place needs the explicit heading bound.
+        const double steps_by_length = max_step > 0.0 ? curve_length / max_step : 0.0;
+        const double steps_by_yaw =
+            (kind_ == CurveKind::Straight && max_yaw_step > 0.0) ? yaw_change / max_yaw_step : 0.0;
+        const int segments = std::max(1, static_cast<int>(std::ceil(std::max(steps_by_length, steps_by_yaw) - 1e-9)));
+
+        out.reserve(out.size() + static_cast<std::size_t>(segments) + 1);
+        out.push_back(pose(from));
+        if (kind_ == CurveKind::Straight)
+        {
+            ob::State *work = space_->allocState();
+            for (int i = 1; i < segments; ++i)
+            {
+                space_->interpolate(from, to, static_cast<double>(i) / segments, work);
+                out.push_back(pose(work));
+            }
+            space_->freeState(work);
+        }
+        else
+        {
+            ob::State *work = space_->allocState();
+            bool first_time = true;
+            if (kind_ == CurveKind::Dubins)
+            {
+                const auto *dubins = static_cast<const ob::DubinsStateSpace *>(space_.get());
+                ob::DubinsStateSpace::DubinsPath path;
+                for (int i = 1; i < segments; ++i)
+                {
+                    dubins->interpolate(from, to, static_cast<double>(i) / segments, first_time, path, work);
+                    out.push_back(pose(work));
+                }
+            }
+            else
+            {
+                const auto *rs = static_cast<const ob::ReedsSheppStateSpace *>(space_.get());
+                ob::ReedsSheppStateSpace::ReedsSheppPath path;
+                for (int i = 1; i < segments; ++i)
+                {
+                    rs->interpolate(from, to, static_cast<double>(i) / segments, first_time, path, work);
+                    out.push_back(pose(work));
+                }
+            }
+            space_->freeState(work);
+        }
+        out.push_back(pose(to));
+    }
+}  // namespace trav::curves
