@@ -107,6 +107,15 @@ namespace trav::io
             std::vector<std::string> paths_;
         };
 
+        /// Refuses targets that are folders before anything is written (a rename onto them would fail
+        /// half-way through a group).
+        void requireNotFolder(const std::string &target)
+        {
+            std::error_code error;
+            if (fs::is_directory(target, error))
+                throw InputError("cannot write '" + target + "': a folder of that name exists");
+        }
+
         void renameOver(const std::string &temp, const std::string &target)
         {
             if (std::rename(temp.c_str(), target.c_str()) != 0)
@@ -117,6 +126,8 @@ namespace trav::io
 
     void writeFilesAtomically(const std::vector<PendingFile> &files)
     {
+        for (const PendingFile &file : files)
+            requireNotFolder(file.path);
         TemporaryFiles temps;
         for (std::size_t i = 0; i < files.size(); ++i)
         {

@@ -23,8 +23,10 @@ namespace trav::io
 
         MapMode parseMode(const detail::YamlFields &fields)
         {
-            if (!fields.has("mode"))
+            if (!fields.node("mode").IsDefined())
                 return MapMode::Trinary;
+            if (fields.node("mode").IsNull())
+                fields.fail("mode", "has no value (leave the key out for the default, trinary)");
             std::string name = fields.requireString("mode");
             std::transform(name.begin(), name.end(), name.begin(),
                            [](unsigned char c) { return static_cast<char>(std::tolower(c)); });

@@ -140,10 +140,10 @@ namespace trav::io
         }
     }  // namespace
 
-    void saveRecordedMap(const TraversabilityMap &map, const std::string &yaml_path)
+    void saveRecordedMap(const TraversabilityMap &map, const std::string &yaml_path, const RecordedMapSave &options)
     {
         const std::string stem = detail::withoutExtension(yaml_path);
-        const std::string trinary = stem + ".pgm";
+        const std::string trinary = stem + (options.trinary_png ? ".png" : ".pgm");
         const std::string probability = stem + "_probability.png";
         const std::string lethal = stem + "_lethal.png";
         const MaskLayer lethal_pixels = map.lethalLayer() * kLethalValue;

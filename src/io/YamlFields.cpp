@@ -125,7 +125,7 @@ namespace trav::io::detail
         const YAML::Node value = requireScalar(key, "an integer or a boolean");
         try
         {
-            return value.as<long long>() != 0;
+            return value.as<int>() != 0;  // nav2: as<int>, then as<bool>
         }
         catch (const YAML::Exception &)
         {

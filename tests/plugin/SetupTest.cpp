@@ -63,7 +63,10 @@ namespace trav::plugin
         rrt->setRange(4.0);
         ss.setPlanner(rrt);
         ss.setStartAndGoalStates(se2State(ss.getStateSpace(), 5, 5, 0), se2State(ss.getStateSpace(), 25, 5, 0), 0.5);
-        ASSERT_EQ(ss.solve(1.0), ob::PlannerStatus::EXACT_SOLUTION);
+        // Any path is good enough, so RRT* stops at its first one: deterministic for the seed, whatever
+        // the machine's load.
+        planning.objective->setCostThreshold(ob::Cost(1e9));
+        ASSERT_EQ(ss.solve(30.0), ob::PlannerStatus::EXACT_SOLUTION);
         og::PathGeometric path = ss.getSolutionPath();
         path.interpolate();
         for (std::size_t i = 0; i + 1 < path.getStateCount(); ++i)

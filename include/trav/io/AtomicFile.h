@@ -25,17 +25,18 @@ namespace trav::io
     ///
     /// If the writer throws, or the temporary cannot be created or renamed, the temporary is removed,
     /// `path` is left as it was, and the error propagates.
-    /// \throws InputError naming the path when the folder does not exist or is not writable, or the rename
-    /// fails; whatever the writer throws.
+    /// \throws InputError naming the path when the folder does not exist or is not writable, the path is
+    /// a folder, or the rename fails; whatever the writer throws.
     void writeFileAtomically(const std::string &path, const FileWriter &writer);
 
     /// \brief Writes several files as one unit: every file goes to its temporary first (in the order
     /// given); only when all of them were written are they renamed onto their paths, in the order given
     /// (put the file that names the others, e.g. a map's YAML, last).
     ///
-    /// If any writer throws, all temporaries are removed and no target is touched. If a rename fails
-    /// (rare: e.g. the target is a folder), the remaining temporaries are removed and the error
-    /// propagates; files renamed before it stay renamed.
+    /// If a target is an existing folder, nothing is written. If any writer throws, all temporaries are
+    /// removed and no target is touched. If a rename fails nevertheless (renames within one folder
+    /// practically never do), the remaining temporaries are removed and the error propagates; files
+    /// renamed before it stay renamed.
     /// \throws InputError naming the path that failed; whatever a writer throws.
     void writeFilesAtomically(const std::vector<PendingFile> &files);
 

@@ -5,7 +5,7 @@
 /// A recorded map is a map_server YAML (so ROS tools can open it) with an extra `trav:` block:
 ///
 /// ```yaml
-/// image: "offroad.pgm"            # trinary PGM: lethal 0, unobserved 205, other observed 254
+/// image: "offroad.pgm"            # trinary PGM (or PNG): lethal 0, unobserved 205, other observed 254
 /// mode: trinary
 /// resolution: 0.2                 # [m per cell]
 /// origin: [0.0, 0.0, 0.0]         # lower-left corner of the lower-left cell [m], yaw 0
@@ -34,12 +34,22 @@ namespace trav::io
     /// \brief The value of `trav.format` this version reads and writes.
     inline constexpr const char *kRecordedMapFormat = "trav-map/1";
 
-    /// \brief Writes a recorded map: `<stem>.pgm`, `<stem>_probability.png`, `<stem>_lethal.png` next to
-    /// `yaml_path` (stem = `yaml_path` without its extension) and the YAML naming them.
+    /// \brief Options of saveRecordedMap().
+    struct RecordedMapSave
+    {
+        /// Write the trinary image as `<stem>.png` (8-bit grey, compressed; map_server reads PNG too)
+        /// instead of `<stem>.pgm` (uncompressed: one byte per cell). Use it for maps kept in a repository.
+        bool trinary_png = false;
+    };
+
+    /// \brief Writes a recorded map: the trinary image `<stem>.pgm` (or `<stem>.png`),
+    /// `<stem>_probability.png`, `<stem>_lethal.png` next to `yaml_path` (stem = `yaml_path` without its
+    /// extension) and the YAML naming them.
     ///
     /// All four files are written atomically, the YAML last; on failure none is created or changed.
     /// \throws InputError naming the path when it cannot be written.
-    void saveRecordedMap(const TraversabilityMap &map, const std::string &yaml_path);
+    void saveRecordedMap(const TraversabilityMap &map, const std::string &yaml_path,
+                         const RecordedMapSave &options = {});
 
     /// \brief Reads a recorded map.
     ///

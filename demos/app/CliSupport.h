@@ -1,0 +1,61 @@
+#pragma once
+/// \file
+/// \brief Small pieces every trav command uses: parsing of number lists, exit codes, progress bars.
+
+#include "trav/curves/PlanarCurve.h"
+
+#include <chrono>
+#include <cstdio>
+#include <string>
+#include <vector>
+
+namespace trav::app
+{
+    /// \brief Exit codes of the trav commands.
+    enum ExitCode : int
+    {
+        kExitSuccess = 0,
+        kExitNoSolution = 1,  ///< the command ran but did not reach its goal (e.g. no path found)
+        kExitBadInput = 2     ///< bad input: a missing / malformed file, a bad value; nothing written
+    };
+
+    /// \brief Parses "a,b,c" into exactly `count` finite numbers. \throws InputError naming `what`.
+    std::vector<double> parseNumberList(const std::string &text, std::size_t count, const std::string &what);
+    /// \brief Parses "x,y,yaw" ([m], [m], [rad]). \throws InputError naming `what`.
+    curves::Pose2D parsePose(const std::string &text, const std::string &what);
+
+    /// \brief The names trav::planners::makePlanner() knows, comma-separated.
+    std::string joinedPlannerNames();
+    /// \brief \throws InputError listing the known planners when `name` is not one of them.
+    void requireKnownPlanner(const std::string &name);
+
+    /// \brief Creates a folder (and its parents). \throws InputError when that fails.
+    void createDirectories(const std::string &path);
+
+    /// \brief A one-line progress bar on stderr: count, percentage, rate and ETA. Silent when stderr is
+    /// not a terminal, except for a final summary line.
+    class ProgressBar
+    {
+    public:
+        ProgressBar(std::string label, std::size_t total);
+        ~ProgressBar();
+        ProgressBar(const ProgressBar &) = delete;
+        ProgressBar &operator=(const ProgressBar &) = delete;
+
+        /// \brief Advances by `steps`, with an optional note shown after the bar.
+        void advance(std::size_t steps = 1, const std::string &note = {});
+        void finish();
+
+    private:
+        void draw(bool final_line);
+
+        std::string label_;
+        std::size_t total_;
+        std::size_t done_ = 0;
+        std::string note_;
+        bool interactive_;
+        bool finished_ = false;
+        std::chrono::steady_clock::time_point start_;
+        std::chrono::steady_clock::time_point last_draw_;
+    };
+}  // namespace trav::app

@@ -1,0 +1,50 @@
+#pragma once
+/// \file
+/// \brief Pictures of maps and paths for people (PNG via OpenCV).
+
+#include "trav/core/TraversabilityMap.h"
+#include "trav/curves/PlanarCurve.h"
+#include "trav/plugin/VehicleFootprint.h"
+
+#include <opencv2/core.hpp>
+
+#include <string>
+#include <vector>
+
+namespace trav::app
+{
+    /// \brief A map drawn as an image, world +y up, with the mapping from world [m] to pixels.
+    class MapCanvas
+    {
+    public:
+        /// \brief Draws the map: traversability from red (p = 0) through yellow to green (p = 1), lethal
+        /// cells black, unobserved cells grey; each cell `scale` pixels wide, chosen so that the image is
+        /// at least `min_size_px` wide or high.
+        explicit MapCanvas(const TraversabilityMap &map, int min_size_px = 600);
+
+        cv::Point toPixel(double x, double y) const;
+        /// \brief A polyline through the poses.
+        void drawPath(const std::vector<curves::Pose2D> &poses, const cv::Scalar &colour, int thickness = 2);
+        /// \brief Footprint outlines every `spacing` [m] along the poses (and at both ends).
+        void drawFootprints(const std::vector<curves::Pose2D> &poses, const plugin::VehicleFootprint &footprint,
+                            double spacing, const cv::Scalar &colour);
+        /// \brief A marked pose: a disc and an arrow along its heading.
+        void drawPose(const curves::Pose2D &pose, const cv::Scalar &colour, const std::string &label);
+        void drawLegend(const std::vector<std::pair<std::string, cv::Scalar>> &entries);
+
+        const cv::Mat &image() const
+        {
+            return image_;
+        }
+        /// \brief Writes the image as PNG atomically. \throws InputError naming the path on failure.
+        void save(const std::string &path) const;
+
+    private:
+        GridGeometry geometry_;
+        int scale_ = 1;
+        cv::Mat image_;
+    };
+
+    /// \brief Colour (BGR) of a traversability probability in [0, 1].
+    cv::Scalar traversabilityColour(double probability);
+}  // namespace trav::app

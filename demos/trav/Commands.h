@@ -1,0 +1,17 @@
+#pragma once
+/// \file
+/// \brief The trav subcommands. Each adds itself to the CLI11 app and sets `run` to what it does when
+/// chosen; `run` returns the exit code (app/CliSupport.h).
+
+#include <CLI/CLI.hpp>
+
+#include <functional>
+
+namespace trav::app
+{
+    using CommandRunner = std::function<int()>;
+
+    void addPlanCommand(CLI::App &app, CommandRunner &run);
+    void addBenchCommand(CLI::App &app, CommandRunner &run);
+    void addExportCostmapCommand(CLI::App &app, CommandRunner &run);
+}  // namespace trav::app

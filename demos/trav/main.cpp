@@ -1,0 +1,43 @@
+// trav: the command line. `trav --help` lists the commands, `trav COMMAND --help` their options.
+#include "../app/CliSupport.h"
+#include "Commands.h"
+
+#include "trav/core/Error.h"
+
+#include <ompl/util/Console.h>
+
+#include <iostream>
+
+int main(int argc, char **argv)
+{
+    CLI::App app{"trav: self-supervised traversability and OMPL planning on it"};
+    app.require_subcommand(1);
+    trav::app::CommandRunner run;
+    trav::app::addPlanCommand(app, run);
+    trav::app::addBenchCommand(app, run);
+    trav::app::addExportCostmapCommand(app, run);
+    try
+    {
+        app.parse(argc, argv);
+    }
+    catch (const CLI::ParseError &e)
+    {
+        const int code = app.exit(e);
+        return code == 0 ? 0 : trav::app::kExitBadInput;
+    }
+    ompl::msg::setLogLevel(ompl::msg::LOG_WARN);
+    try
+    {
+        return run();
+    }
+    catch (const trav::InputError &e)
+    {
+        std::cerr << "trav: error: " << e.what() << "\n";
+        return trav::app::kExitBadInput;
+    }
+    catch (const std::exception &e)
+    {
+        std::cerr << "trav: internal error: " << e.what() << "\n";
+        return 3;
+    }
+}

@@ -1,0 +1,204 @@
+#pragma once
+/// \file
+/// \brief Hybrid-A* for OMPL SE(2)-type spaces, after Dolgov, Thrun, Montemerlo and Diebel, "Practical
+/// search techniques in path planning for autonomous driving" (2008), with the features of nav2's Smac
+/// Hybrid-A* (analytic expansion, turning / reversing / direction-change penalties, lazy obstacle
+/// heuristic), costs taken from any ompl::base::OptimizationObjective. Knows only OMPL and trav::curves.
+
+#include <ompl/base/Planner.h>
+
+#include <cstddef>
+#include <memory>
+
+namespace trav::planners
+{
+    /// \brief Hybrid-A* (Dolgov et al. 2008, "Practical search techniques in path planning for autonomous
+    /// driving") as an OMPL planner for ompl::base::SE2StateSpace (forward only), DubinsStateSpace (forward
+    /// only) and ReedsSheppStateSpace (forward and reverse).
+    ///
+    /// **Search space.** The space's bounds [m] define the area. Nodes carry continuous poses (x, y [m],
+    /// yaw [rad]); the closed set holds at most one node per lattice cell (x cell, y cell, heading bin) with
+    /// cells of `cell_size` [m] and `heading_bins` bins of 2 pi / heading_bins [rad]. Headings are kept
+    /// exactly on the lattice start yaw + k * bin [rad], so primitives are tabulated per bin.
+    ///
+    /// **Primitives.** From each node: a straight step of `step_length` [m] (default sqrt(2) cell_size
+    /// + 0.01 %, so that every child leaves its parent's cell) and, per side, `curvature_count` arcs of
+    /// curvatures (j / curvature_count) / R, j = 1..count, R the minimum turning radius [m], each turning
+    /// by the fewest whole heading bins whose chord is at least the step; mirrored in reverse for
+    /// Reeds-Shepp. For SE2 the child is the arc's end and the motion the SE2 (straight) interpolation to it
+    /// (a chord); for Dubins / Reeds-Shepp the motion is the space's own curve (the short arc).
+    ///
+    /// **Costs and validity.** Only from the problem's objective (PathLengthOptimizationObjective when it
+    /// has none): primitive cost = objective->motionCost(parent, child) x `non_straight_penalty` (arcs)
+    /// x `reverse_penalty` (reverse) (+) `direction_change_penalty` (combineCosts, per change of driving
+    /// direction); costs add with combineCosts and compare with isCostBetterThan. Scaling a cost by a
+    /// penalty or the heuristic weight multiplies its value(), which assumes an additive objective (as all
+    /// path-integral objectives are). Validity only from si->isValid and si->checkMotion, so the space
+    /// information's motion validator is used.
+    ///
+    /// **Heuristic.** heuristic_weight x max(objective->motionCostHeuristic(state, goal) [an obstacle-free
+    /// bound from the objective], cost-aware 2D grid bound), the grid bound (`use_obstacle_heuristic`) from a
+    /// lazily run backward A* from the goal over the objective's trav::curves::PlanarCostGrid when the
+    /// objective is a PlanarCostGridSource, else over stateCost() sampled at cell centres (blocking
+    /// nothing; this assumes motionCost integrates stateCost per metre). Edge (a, b) of that grid costs
+    /// cos(pi/8) x centre distance [m] x min(c_a, c_b): an 8-connected path between two cell centres is then
+    /// never longer than the straight segment, and the value at a state is reduced by
+    /// (r / sqrt(2)) (c_cell + c_goal_cell) for the positions inside the end cells, so the bound stays below
+    /// any continuous path's cost (up to the grid's own discretisation). With heuristic_weight 1 both
+    /// terms are admissible.
+    ///
+    /// **Goal and analytic expansion.** Any ompl::base::Goal: every expanded state is checked with
+    /// goal->isSatisfied. A GoalSampleableRegion gives one goal state (sampled once, kept until clear()),
+    /// used by the heuristic and by the analytic expansion: the Dubins (SE2: Dubins of the turning radius;
+    /// Dubins space) or Reeds-Shepp curve from the expanded node to the goal, densified every step_length
+    /// [m], each piece checked with si->checkMotion. It is tried from the start, then every
+    /// max(1, floor(d / (analytic_expansion_ratio x cell_size))) expansions, d [m] the expanded node's
+    /// distance to the goal (so at every expansion once d < ratio x cell_size), and only when it can beat
+    /// the best connection found. A connection is queued as a goal entry with its cost and the search ends
+    /// when it is popped, so with neutral penalties (1, 1, 0) and heuristic_weight 1 the result minimises
+    /// the objective over the lattice plus analytic completions. When the termination condition stops
+    /// the search first, the best connection is still returned as exact; without one, the expanded node
+    /// closest to the goal (GoalRegion::distanceGoal, else the heuristic) as APPROXIMATE_SOLUTION.
+    ///
+    /// **Conventions.** solve() checks the termination condition every 8 expansions (and inside long 2D
+    /// heuristic runs); clear() then solve() repeats the result; no static mutable state, so planners on
+    /// different threads are independent (the space information, validity checker and objective must be
+    /// safe for concurrent const use). All memory (node pool with its OMPL states, closed set, heaps) is
+    /// kept between solves; nothing is allocated per expansion once warm.
+    ///
+    /// **Parameters** (all through params(), so OMPL's Benchmark and config files can set them; setters
+    /// reject invalid values with OMPL_ERROR and keep the old value; changing one re-runs setup() at the
+    /// next solve()):
+    /// | name | default | meaning |
+    /// |---|---|---|
+    /// | cell_size | 0 | closed-set cell [m]; 0 = the objective's PlanarCostGrid resolution, else the larger bounds extent / 300 |
+    /// | heading_bins | 72 | heading bins per turn (4..1440) |
+    /// | turning_radius | 5.0 | minimum turning radius [m] for SE2 (> 0); Dubins / Reeds-Shepp use the space's (a differing value is warned about and ignored) |
+    /// | curvature_count | 1 | arcs per side and direction (1..16) |
+    /// | step_length | 0 | primitive step [m]; 0 = sqrt(2) cell_size (1 + 1e-4); shorter values are raised to that |
+    /// | non_straight_penalty | 1.05 | factor (>= 1) on arc costs: at most 5 % above the lattice optimum, and much less in practice since only turns pay it |
+    /// | reverse_penalty | 2.0 | factor (>= 1) on reverse costs (Reeds-Shepp) |
+    /// | direction_change_penalty | 0.0 | cost (>= 0) added per change between forward and reverse |
+    /// | heuristic_weight | 1.0 | weight (>= 1) of the heuristic; the cost is at most this factor above the optimum of the penalised costs |
+    /// | use_obstacle_heuristic | true | use the cost-aware 2D grid heuristic |
+    /// | analytic_expansion_ratio | 3.5 | (> 0) larger = analytic expansion tried more often |
+    class HybridAStar : public ompl::base::Planner
+    {
+    public:
+        /// \brief A planner for `si`, whose state space must be an SE2StateSpace (or DubinsStateSpace /
+        /// ReedsSheppStateSpace, also derived ones).
+        /// \throws ompl::Exception when it is not.
+        explicit HybridAStar(const ompl::base::SpaceInformationPtr &si);
+        ~HybridAStar() override;
+
+        HybridAStar(const HybridAStar &) = delete;
+        HybridAStar &operator=(const HybridAStar &) = delete;
+
+        using ompl::base::Planner::solve;
+        ompl::base::PlannerStatus solve(const ompl::base::PlannerTerminationCondition &ptc) override;
+        /// \brief Derives cell size [m], turning radius [m], step [m], primitives, closed set and the 2D cost
+        /// grid from the space, its bounds, the objective and the parameters.
+        void setup() override;
+        /// \brief Forgets the search, the start and goal states taken from the problem and the 2D grid (read
+        /// again at the next solve()).
+        void clear() override;
+        /// \brief All nodes of the last search (roots as start vertices) with parent -> child edges weighted by
+        /// the penalised primitive cost, and the last solution's analytic tail ending in a goal vertex.
+        void getPlannerData(ompl::base::PlannerData &data) const override;
+
+        /// \brief Closed-set cell [m]; 0 = automatic.
+        void setCellSize(double cell_size);
+        double getCellSize() const
+        {
+            return cell_size_;
+        }
+        /// \brief Heading bins per full turn (4..1440).
+        void setHeadingBins(unsigned int bins);
+        unsigned int getHeadingBins() const
+        {
+            return heading_bins_;
+        }
+        /// \brief Minimum turning radius [m] (> 0) used with an SE2StateSpace.
+        void setTurningRadius(double radius);
+        double getTurningRadius() const
+        {
+            return turning_radius_;
+        }
+        /// \brief Arcs per side and driving direction (1..16), curvatures j / (count R) [1/m].
+        void setCurvatureCount(unsigned int count);
+        unsigned int getCurvatureCount() const
+        {
+            return curvature_count_;
+        }
+        /// \brief Primitive step [m] (>= 0); 0 = automatic.
+        void setStepLength(double step);
+        double getStepLength() const
+        {
+            return step_length_;
+        }
+        /// \brief Factor (>= 1) on the cost of arcs.
+        void setNonStraightPenalty(double penalty);
+        double getNonStraightPenalty() const
+        {
+            return non_straight_penalty_;
+        }
+        /// \brief Factor (>= 1) on the cost of reverse motions.
+        void setReversePenalty(double penalty);
+        double getReversePenalty() const
+        {
+            return reverse_penalty_;
+        }
+        /// \brief Cost (>= 0) added per change of driving direction.
+        void setDirectionChangePenalty(double penalty);
+        double getDirectionChangePenalty() const
+        {
+            return direction_change_penalty_;
+        }
+        /// \brief Heuristic weight (>= 1); 1 keeps the heuristic admissible.
+        void setHeuristicWeight(double weight);
+        double getHeuristicWeight() const
+        {
+            return heuristic_weight_;
+        }
+        /// \brief Whether the cost-aware 2D grid heuristic is used.
+        void setUseObstacleHeuristic(bool use);
+        bool getUseObstacleHeuristic() const
+        {
+            return use_obstacle_heuristic_;
+        }
+        /// \brief How often analytic expansion is tried (> 0); see the class documentation.
+        void setAnalyticExpansionRatio(double ratio);
+        double getAnalyticExpansionRatio() const
+        {
+            return analytic_expansion_ratio_;
+        }
+
+        /// \brief Nodes expanded by the last solve().
+        std::size_t expandedNodeCount() const;
+        /// \brief Cells the 2D heuristic settled during the last solve().
+        std::size_t heuristicCellCount() const;
+        /// \brief Values in use after setup(): cell [m], turning radius [m], step [m]; 0 before.
+        double effectiveCellSize() const;
+        double effectiveTurningRadius() const;
+        double effectiveStepLength() const;
+
+    private:
+        struct Impl;
+
+        void invalidateSetup();
+
+        double cell_size_ = 0.0;
+        unsigned int heading_bins_ = 72;
+        double turning_radius_ = 5.0;
+        unsigned int curvature_count_ = 1;
+        double step_length_ = 0.0;
+        double non_straight_penalty_ = 1.05;
+        double reverse_penalty_ = 2.0;
+        double direction_change_penalty_ = 0.0;
+        double heuristic_weight_ = 1.0;
+        bool use_obstacle_heuristic_ = true;
+        double analytic_expansion_ratio_ = 3.5;
+
+        std::unique_ptr<Impl> impl_;
+    };
+}  // namespace trav::planners

@@ -1,0 +1,980 @@
+#include "trav/planners/HybridAStar.h"
+
+#include "LatticeIndex.h"
+#include "MotionPrimitives.h"
+#include "ObstacleHeuristic.h"
+
+#include "trav/curves/PlanarCostGrid.h"
+#include "trav/curves/PlanarCurve.h"
+
+#include <ompl/base/PlannerData.h>
+#include <ompl/base/goals/GoalRegion.h>
+#include <ompl/base/goals/GoalSampleableRegion.h>
+#include <ompl/base/objectives/PathLengthOptimizationObjective.h>
+#include <ompl/base/spaces/DubinsStateSpace.h>
+#include <ompl/base/spaces/ReedsSheppStateSpace.h>
+#include <ompl/base/spaces/SE2StateSpace.h>
+#include <ompl/geometric/PathGeometric.h>
+#include <ompl/util/Exception.h>
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <string>
+#include <utility>
+#include <vector>
+
+namespace trav::planners
+{
+    namespace ob = ompl::base;
+    namespace og = ompl::geometric;
+
+    namespace
+    {
+        constexpr double kInf = std::numeric_limits<double>::infinity();
+        using SE2State = ob::SE2StateSpace::StateType;
+
+        /// A search node: a continuous pose on the heading lattice of its root.
+        struct Node
+        {
+            double x = 0.0;      // [m]
+            double y = 0.0;      // [m]
+            double g = 0.0;      // penalised cost from the root (Cost value)
+            double h = 0.0;      // unweighted heuristic (Cost value)
+            double key = 0.0;    // g (+) weight h, the heap key it was last pushed with
+            double edge = 0.0;   // penalised cost of the primitive from the parent
+            ob::State *state = nullptr;
+            int parent = -1;
+            int k = 0;           // heading lattice index: yaw = root yaw + k * bin
+            int root = 0;
+            bool reverse = false;  // reached by a reverse primitive
+            bool moved = false;    // reached by a primitive (false for roots)
+            bool closed = false;
+            bool far = false;      // the 2D grid does not connect its cell to the goal
+        };
+
+        /// A heap entry; node < 0 marks a goal connection (its key is the connection's cost).
+        struct HeapEntry
+        {
+            double key;
+            double h;
+            int node;
+            bool far;
+        };
+
+        bool isSE2Type(const ob::StateSpacePtr &space)
+        {
+            return dynamic_cast<const ob::SE2StateSpace *>(space.get()) != nullptr;
+        }
+
+        /// Sets an SE(2) state; the yaw [rad] is brought into OMPL's SO(2) range [-pi, pi) (curves::wrapAngle
+        /// gives (-pi, pi], and a yaw of +pi fails SO2StateSpace::satisfiesBounds in OMPL 1.5.2).
+        void setPose(ob::State *state, double x, double y, double yaw)
+        {
+            double wrapped = curves::wrapAngle(yaw);
+            if (wrapped >= M_PI)
+                wrapped -= 2.0 * M_PI;
+            auto *se2 = state->as<SE2State>();
+            se2->setXY(x, y);
+            se2->setYaw(wrapped);
+        }
+    }  // namespace
+
+    struct HybridAStar::Impl
+    {
+        explicit Impl(const ob::SpaceInformationPtr &space_information)
+          : si_ptr(space_information), si(space_information.get()), curve(space_information->getStateSpace())
+        {
+        }
+
+        ~Impl()
+        {
+            for (ob::State *s : all_states)
+                si->freeState(s);
+            for (ob::State *s : tail_states)
+                si->freeState(s);
+            freeProblemStates();
+        }
+
+        Impl(const Impl &) = delete;
+        Impl &operator=(const Impl &) = delete;
+
+        // ---- fixed ----
+        ob::SpaceInformationPtr si_ptr;
+        ob::SpaceInformation *si;
+        curves::PlanarCurveModel curve;
+
+        // ---- setup() ----
+        bool configured = false;
+        ob::OptimizationObjectivePtr opt;
+        double cell = 0.0;
+        double radius = 0.0;
+        double step = 0.0;
+        double xmin = 0.0, ymin = 0.0, xmax = 0.0, ymax = 0.0;
+        std::int64_t nx = 0, ny = 0;
+        int bins = 0;
+        double bin_size = 0.0;
+        detail::MotionPrimitiveSet prims;
+        detail::LatticeIndex index;
+        detail::ObstacleHeuristic obstacle;
+        bool grid_from_source = false;
+        bool grid_stale = false;
+        std::shared_ptr<ob::DubinsStateSpace> analytic_space;  // SE2 only
+        std::unique_ptr<curves::PlanarCurveModel> analytic_curve;
+
+        // ---- problem states (kept until clear() or a new problem definition) ----
+        const ob::ProblemDefinition *pdef_seen = nullptr;
+        std::vector<ob::State *> starts;
+        ob::State *goal_state = nullptr;
+
+        // ---- search (memory kept between solves) ----
+        std::vector<ob::State *> all_states;
+        std::vector<ob::State *> free_states;
+        std::vector<Node> nodes;
+        std::vector<HeapEntry> heap;
+        std::vector<std::vector<detail::PrimitiveDelta>> tables;  // per root
+        std::vector<double> root_yaw;
+        std::vector<int> root_bin;
+        bool obstacle_active = false;
+        double weight = 1.0;
+
+        bool have_best = false;
+        int best_node = -1;
+        double best_cost = 0.0;
+        std::vector<curves::Pose2D> best_tail;
+        std::vector<curves::Pose2D> tail_scratch;
+        std::vector<ob::State *> tail_states;
+        std::vector<ob::State *> tail_view;
+
+        std::size_t expanded = 0;
+        std::size_t heuristic_cells = 0;
+        std::shared_ptr<og::PathGeometric> last_path;
+        int last_path_node = -1;
+        std::size_t last_tail = 0;
+
+        void freeProblemStates()
+        {
+            for (ob::State *s : starts)
+                si->freeState(s);
+            starts.clear();
+            if (goal_state != nullptr)
+                si->freeState(goal_state);
+            goal_state = nullptr;
+        }
+
+        ob::State *take()
+        {
+            if (free_states.empty())
+            {
+                ob::State *s = si->allocState();
+                all_states.push_back(s);
+                return s;
+            }
+            ob::State *s = free_states.back();
+            free_states.pop_back();
+            return s;
+        }
+
+        void resetSearch()
+        {
+            free_states = all_states;
+            nodes.clear();
+            heap.clear();
+            index.clear();
+            tables.clear();
+            root_yaw.clear();
+            root_bin.clear();
+            have_best = false;
+            best_node = -1;
+            best_tail.clear();
+            expanded = 0;
+            heuristic_cells = 0;
+            last_path.reset();
+            last_path_node = -1;
+            last_tail = 0;
+        }
+
+        bool better(double a, double b) const
+        {
+            return opt->isCostBetterThan(ob::Cost(a), ob::Cost(b));
+        }
+
+        /// True when entry a is popped after entry b.
+        bool after(const HeapEntry &a, const HeapEntry &b) const
+        {
+            if (a.far != b.far)
+                return a.far;
+            if (a.key != b.key)
+            {
+                if (better(b.key, a.key))
+                    return true;
+                if (better(a.key, b.key))
+                    return false;
+            }
+            return a.h > b.h;
+        }
+
+        void push(const HeapEntry &entry)
+        {
+            heap.push_back(entry);
+            std::push_heap(heap.begin(), heap.end(), [this](const HeapEntry &a, const HeapEntry &b) { return after(a, b); });
+        }
+
+        HeapEntry pop()
+        {
+            std::pop_heap(heap.begin(), heap.end(), [this](const HeapEntry &a, const HeapEntry &b) { return after(a, b); });
+            const HeapEntry e = heap.back();
+            heap.pop_back();
+            return e;
+        }
+
+        double keyOf(double g, double h) const
+        {
+            return opt->combineCosts(ob::Cost(g), ob::Cost(weight == 1.0 ? h : weight * h)).value();
+        }
+
+        /// The unweighted heuristic of a state; `far` when the 2D grid cannot reach the goal from it.
+        double heuristic(const ob::State *state, double x, double y, bool &far,
+                         const ob::PlannerTerminationCondition &ptc)
+        {
+            far = false;
+            double h = goal_state != nullptr ? opt->motionCostHeuristic(state, goal_state).value()
+                                             : opt->identityCost().value();
+            if (obstacle_active)
+            {
+                const double h2 = obstacle.lowerBound(x, y, &ptc);
+                if (h2 == kInf)
+                    far = true;
+                else if (better(h, h2))
+                    h = h2;
+            }
+            return h;
+        }
+
+        std::int64_t cellOf(double x, double y, int heading_bin) const
+        {
+            const auto ix = static_cast<std::int64_t>((x - xmin) / cell);
+            const auto iy = static_cast<std::int64_t>((y - ymin) / cell);
+            return ((std::min(iy, ny - 1) * nx + std::min(ix, nx - 1)) * bins) + heading_bin;
+        }
+
+        bool inBounds(double x, double y) const
+        {
+            return x >= xmin && x <= xmax && y >= ymin && y <= ymax;
+        }
+
+        int headingBin(int root, int k) const
+        {
+            return (k + root_bin[static_cast<std::size_t>(root)]) % bins;
+        }
+
+        void offer(int node, double cost, std::vector<curves::Pose2D> *tail)
+        {
+            if (have_best && !better(cost, best_cost))
+                return;
+            have_best = true;
+            best_node = node;
+            best_cost = cost;
+            if (tail != nullptr)
+                best_tail.swap(*tail);
+            else
+                best_tail.clear();
+            push({cost, -1.0, -1, false});
+        }
+
+        /// Penalised cost of one piece of a connection, with its driving direction.
+        double pieceCost(const ob::State *a, const ob::State *b, bool &reverse, double non_straight, double reverse_pen)
+        {
+            double c = opt->motionCost(a, b).value();
+            const curves::Pose2D pa = curves::PlanarCurveModel::pose(a);
+            const curves::Pose2D pb = curves::PlanarCurveModel::pose(b);
+            const double along = (pb.x - pa.x) * std::cos(pa.yaw) + (pb.y - pa.y) * std::sin(pa.yaw);
+            reverse = along < 0.0;
+            if (std::abs(curves::wrapAngle(pb.yaw - pa.yaw)) > 1e-9)
+                c *= non_straight;
+            if (reverse)
+                c *= reverse_pen;
+            return c;
+        }
+
+        /// Tries to connect node `idx` to the goal state by the analytic curve.
+        void tryAnalytic(int idx, double non_straight, double reverse_pen, double change_pen)
+        {
+            const Node n = nodes[static_cast<std::size_t>(idx)];
+            tail_scratch.clear();
+            analytic_curve->sample(n.state, goal_state, step, bin_size, tail_scratch);
+            const std::size_t count = tail_scratch.size();
+            if (count < 2)
+                return;
+            while (tail_states.size() < count)
+                tail_states.push_back(si->allocState());
+            tail_view.resize(count);
+            tail_view[0] = n.state;
+            for (std::size_t i = 1; i + 1 < count; ++i)
+            {
+                setPose(tail_states[i], tail_scratch[i].x, tail_scratch[i].y, tail_scratch[i].yaw);
+                tail_view[i] = tail_states[i];
+                if (!si->isValid(tail_view[i]))
+                    return;
+            }
+            tail_view[count - 1] = goal_state;
+            for (std::size_t i = 1; i < count; ++i)
+                if (!si->checkMotion(tail_view[i - 1], tail_view[i]))
+                    return;
+            double cost = n.g;
+            bool have_direction = n.moved;
+            bool direction = n.reverse;
+            for (std::size_t i = 1; i < count; ++i)
+            {
+                bool reverse = false;
+                const double c = pieceCost(tail_view[i - 1], tail_view[i], reverse, non_straight, reverse_pen);
+                cost = opt->combineCosts(ob::Cost(cost), ob::Cost(c)).value();
+                if (have_direction && reverse != direction && change_pen > 0.0)
+                    cost = opt->combineCosts(ob::Cost(cost), ob::Cost(change_pen)).value();
+                have_direction = true;
+                direction = reverse;
+            }
+            offer(idx, cost, &tail_scratch);
+        }
+
+        std::shared_ptr<og::PathGeometric> buildPath(int node, const std::vector<curves::Pose2D> &tail)
+        {
+            std::vector<int> chain;
+            for (int i = node; i >= 0; i = nodes[static_cast<std::size_t>(i)].parent)
+                chain.push_back(i);
+            auto path = std::make_shared<og::PathGeometric>(si_ptr);
+            for (auto it = chain.rbegin(); it != chain.rend(); ++it)
+                path->append(nodes[static_cast<std::size_t>(*it)].state);
+            if (!tail.empty())
+            {
+                ob::State *work = si->allocState();
+                for (std::size_t i = 1; i + 1 < tail.size(); ++i)
+                {
+                    setPose(work, tail[i].x, tail[i].y, tail[i].yaw);
+                    path->append(work);
+                }
+                si->freeState(work);
+                path->append(goal_state);
+            }
+            last_path = path;
+            last_path_node = node;
+            last_tail = tail.empty() ? 0 : tail.size() - 1;
+            return path;
+        }
+    };
+
+    HybridAStar::HybridAStar(const ob::SpaceInformationPtr &si) : ob::Planner(si, "HybridAStar")
+    {
+        if (!isSE2Type(si->getStateSpace()))
+            throw ompl::Exception("HybridAStar: the state space '" + si->getStateSpace()->getName() +
+                                  "' is not an SE2, Dubins or Reeds-Shepp space");
+        impl_ = std::make_unique<Impl>(si);
+
+        specs_.approximateSolutions = true;
+        specs_.optimizingPaths = true;
+        specs_.directed = true;
+        specs_.multithreaded = false;
+        specs_.canReportIntermediateSolutions = false;
+        specs_.recognizedGoal = ob::GOAL_ANY;
+
+        declareParam<double>("cell_size", this, &HybridAStar::setCellSize, &HybridAStar::getCellSize, "0.:0.05:10.");
+        declareParam<unsigned int>("heading_bins", this, &HybridAStar::setHeadingBins, &HybridAStar::getHeadingBins,
+                                   "8:8:360");
+        declareParam<double>("turning_radius", this, &HybridAStar::setTurningRadius, &HybridAStar::getTurningRadius,
+                             "0.5:0.5:50.");
+        declareParam<unsigned int>("curvature_count", this, &HybridAStar::setCurvatureCount,
+                                   &HybridAStar::getCurvatureCount, "1:1:8");
+        declareParam<double>("step_length", this, &HybridAStar::setStepLength, &HybridAStar::getStepLength,
+                             "0.:0.05:5.");
+        declareParam<double>("non_straight_penalty", this, &HybridAStar::setNonStraightPenalty,
+                             &HybridAStar::getNonStraightPenalty, "1.:0.05:2.");
+        declareParam<double>("reverse_penalty", this, &HybridAStar::setReversePenalty, &HybridAStar::getReversePenalty,
+                             "1.:0.5:10.");
+        declareParam<double>("direction_change_penalty", this, &HybridAStar::setDirectionChangePenalty,
+                             &HybridAStar::getDirectionChangePenalty, "0.:1.:100.");
+        declareParam<double>("heuristic_weight", this, &HybridAStar::setHeuristicWeight,
+                             &HybridAStar::getHeuristicWeight, "1.:0.1:5.");
+        declareParam<bool>("use_obstacle_heuristic", this, &HybridAStar::setUseObstacleHeuristic,
+                           &HybridAStar::getUseObstacleHeuristic, "0,1");
+        declareParam<double>("analytic_expansion_ratio", this, &HybridAStar::setAnalyticExpansionRatio,
+                             &HybridAStar::getAnalyticExpansionRatio, "0.5:0.5:20.");
+
+        addPlannerProgressProperty("expanded nodes INTEGER",
+                                   [this] { return std::to_string(impl_->expanded); });
+        addPlannerProgressProperty("best cost REAL", [this] {
+            return impl_->have_best ? std::to_string(impl_->best_cost) : std::string("inf");
+        });
+    }
+
+    HybridAStar::~HybridAStar() = default;
+
+    void HybridAStar::invalidateSetup()
+    {
+        setup_ = false;
+    }
+
+    // ---- parameters -------------------------------------------------------------------------------------
+
+    void HybridAStar::setCellSize(double cell_size)
+    {
+        if (!(cell_size >= 0.0) || !std::isfinite(cell_size))
+        {
+            OMPL_ERROR("%s: cell_size must be >= 0 m (0 = automatic), got %g; keeping %g", getName().c_str(),
+                       cell_size, cell_size_);
+            return;
+        }
+        cell_size_ = cell_size;
+        invalidateSetup();
+    }
+
+    void HybridAStar::setHeadingBins(unsigned int bins)
+    {
+        if (bins < 4 || bins > 1440)
+        {
+            OMPL_ERROR("%s: heading_bins must be in 4..1440, got %u; keeping %u", getName().c_str(), bins,
+                       heading_bins_);
+            return;
+        }
+        heading_bins_ = bins;
+        invalidateSetup();
+    }
+
+    void HybridAStar::setTurningRadius(double radius)
+    {
+        if (!(radius > 0.0) || !std::isfinite(radius))
+        {
+            OMPL_ERROR("%s: turning_radius must be > 0 m, got %g; keeping %g", getName().c_str(), radius,
+                       turning_radius_);
+            return;
+        }
+        const curves::PlanarCurveModel &curve = impl_->curve;
+        if (curve.kind() != curves::CurveKind::Straight &&
+            std::abs(radius - curve.turningRadius()) > 1e-9 * std::max(1.0, radius))
+            OMPL_WARN("%s: turning_radius %g m differs from the %s space's %g m; the space's radius is used",
+                      getName().c_str(), radius,
+                      curve.kind() == curves::CurveKind::Dubins ? "Dubins" : "Reeds-Shepp", curve.turningRadius());
+        turning_radius_ = radius;
+        invalidateSetup();
+    }
+
+    void HybridAStar::setCurvatureCount(unsigned int count)
+    {
+        if (count < 1 || count > 16)
+        {
+            OMPL_ERROR("%s: curvature_count must be in 1..16, got %u; keeping %u", getName().c_str(), count,
+                       curvature_count_);
+            return;
+        }
+        curvature_count_ = count;
+        invalidateSetup();
+    }
+
+    void HybridAStar::setStepLength(double step)
+    {
+        if (!(step >= 0.0) || !std::isfinite(step))
+        {
+            OMPL_ERROR("%s: step_length must be >= 0 m (0 = automatic), got %g; keeping %g", getName().c_str(),
+                       step, step_length_);
+            return;
+        }
+        step_length_ = step;
+        invalidateSetup();
+    }
+
+    void HybridAStar::setNonStraightPenalty(double penalty)
+    {
+        if (!(penalty >= 1.0) || !std::isfinite(penalty))
+        {
+            OMPL_ERROR("%s: non_straight_penalty must be >= 1, got %g; keeping %g", getName().c_str(), penalty,
+                       non_straight_penalty_);
+            return;
+        }
+        non_straight_penalty_ = penalty;
+    }
+
+    void HybridAStar::setReversePenalty(double penalty)
+    {
+        if (!(penalty >= 1.0) || !std::isfinite(penalty))
+        {
+            OMPL_ERROR("%s: reverse_penalty must be >= 1, got %g; keeping %g", getName().c_str(), penalty,
+                       reverse_penalty_);
+            return;
+        }
+        reverse_penalty_ = penalty;
+    }
+
+    void HybridAStar::setDirectionChangePenalty(double penalty)
+    {
+        if (!(penalty >= 0.0) || !std::isfinite(penalty))
+        {
+            OMPL_ERROR("%s: direction_change_penalty must be >= 0, got %g; keeping %g", getName().c_str(), penalty,
+                       direction_change_penalty_);
+            return;
+        }
+        direction_change_penalty_ = penalty;
+    }
+
+    void HybridAStar::setHeuristicWeight(double weight)
+    {
+        if (!(weight >= 1.0) || !std::isfinite(weight))
+        {
+            OMPL_ERROR("%s: heuristic_weight must be >= 1, got %g; keeping %g", getName().c_str(), weight,
+                       heuristic_weight_);
+            return;
+        }
+        heuristic_weight_ = weight;
+    }
+
+    void HybridAStar::setUseObstacleHeuristic(bool use)
+    {
+        use_obstacle_heuristic_ = use;
+        invalidateSetup();
+    }
+
+    void HybridAStar::setAnalyticExpansionRatio(double ratio)
+    {
+        if (!(ratio > 0.0) || !std::isfinite(ratio))
+        {
+            OMPL_ERROR("%s: analytic_expansion_ratio must be > 0, got %g; keeping %g", getName().c_str(), ratio,
+                       analytic_expansion_ratio_);
+            return;
+        }
+        analytic_expansion_ratio_ = ratio;
+    }
+
+    std::size_t HybridAStar::expandedNodeCount() const
+    {
+        return impl_->expanded;
+    }
+
+    std::size_t HybridAStar::heuristicCellCount() const
+    {
+        return impl_->heuristic_cells;
+    }
+
+    double HybridAStar::effectiveCellSize() const
+    {
+        return impl_->configured ? impl_->cell : 0.0;
+    }
+
+    double HybridAStar::effectiveTurningRadius() const
+    {
+        return impl_->configured ? impl_->radius : 0.0;
+    }
+
+    double HybridAStar::effectiveStepLength() const
+    {
+        return impl_->configured ? impl_->step : 0.0;
+    }
+
+    // ---- setup / clear ------------------------------------------------------------------------------------
+
+    namespace
+    {
+        /// The planar grid of the objective, or stateCost() sampled at the centres of the search cells.
+        curves::PlanarCostGrid sampledGrid(const ob::SpaceInformation &si, const ob::OptimizationObjective &opt,
+                                           double xmin, double ymin, std::int64_t nx, std::int64_t ny, double cell)
+        {
+            curves::PlanarCostGrid grid;
+            grid.resolution = cell;
+            grid.origin_x = xmin;
+            grid.origin_y = ymin;
+            grid.size_x = static_cast<int>(nx);
+            grid.size_y = static_cast<int>(ny);
+            grid.min_state_cost.resize(static_cast<std::size_t>(nx * ny));
+            ob::State *probe = si.allocState();
+            bool any_positive = false;
+            for (std::int64_t iy = 0; iy < ny; ++iy)
+                for (std::int64_t ix = 0; ix < nx; ++ix)
+                {
+                    setPose(probe, xmin + (ix + 0.5) * cell, ymin + (iy + 0.5) * cell, 0.0);
+                    const double c = opt.stateCost(probe).value();
+                    // "Blocking nothing": non-finite or negative samples count as free.
+                    const float v = (std::isfinite(c) && c > 0.0) ? static_cast<float>(c) : 0.0F;
+                    any_positive = any_positive || v > 0.0F;
+                    grid.min_state_cost[static_cast<std::size_t>(iy * nx + ix)] = v;
+                }
+            si.freeState(probe);
+            if (!any_positive)
+                return {};
+            return grid;
+        }
+    }  // namespace
+
+    void HybridAStar::setup()
+    {
+        Planner::setup();
+        Impl &im = *impl_;
+        im.configured = false;
+
+        if (pdef_)
+        {
+            if (!pdef_->hasOptimizationObjective())
+            {
+                OMPL_INFORM("%s: no optimization objective specified; defaulting to path length", getName().c_str());
+                pdef_->setOptimizationObjective(std::make_shared<ob::PathLengthOptimizationObjective>(si_));
+            }
+            im.opt = pdef_->getOptimizationObjective();
+        }
+        else
+            im.opt = std::make_shared<ob::PathLengthOptimizationObjective>(si_);
+
+        const ob::RealVectorBounds &bounds = si_->getStateSpace()->as<ob::SE2StateSpace>()->getBounds();
+        if (bounds.low.size() < 2 || bounds.high.size() < 2 || !std::isfinite(bounds.low[0]) ||
+            !std::isfinite(bounds.low[1]) || !std::isfinite(bounds.high[0]) || !std::isfinite(bounds.high[1]) ||
+            !(bounds.high[0] > bounds.low[0]) || !(bounds.high[1] > bounds.low[1]))
+        {
+            OMPL_ERROR("%s: the SE(2) space needs finite x/y bounds with high > low", getName().c_str());
+            setup_ = false;
+            return;
+        }
+        im.xmin = bounds.low[0];
+        im.ymin = bounds.low[1];
+        im.xmax = bounds.high[0];
+        im.ymax = bounds.high[1];
+
+        im.radius = im.curve.kind() == curves::CurveKind::Straight ? turning_radius_ : im.curve.turningRadius();
+
+        const auto *source = dynamic_cast<const curves::PlanarCostGridSource *>(im.opt.get());
+        curves::PlanarCostGrid grid;
+        if (source != nullptr && use_obstacle_heuristic_)
+            grid = source->planarCostGrid();
+        if (cell_size_ > 0.0)
+            im.cell = cell_size_;
+        else if (source != nullptr)
+        {
+            if (grid.empty() && !use_obstacle_heuristic_)
+                grid = source->planarCostGrid();
+            im.cell = grid.resolution > 0.0 ? grid.resolution : 0.0;
+        }
+        else
+            im.cell = 0.0;
+        if (!(im.cell > 0.0))
+            im.cell = std::max(im.xmax - im.xmin, im.ymax - im.ymin) / 300.0;
+
+        im.nx = std::max<std::int64_t>(1, static_cast<std::int64_t>(std::ceil((im.xmax - im.xmin) / im.cell - 1e-9)));
+        im.ny = std::max<std::int64_t>(1, static_cast<std::int64_t>(std::ceil((im.ymax - im.ymin) / im.cell - 1e-9)));
+        if (im.nx * im.ny > (std::int64_t{1} << 30))
+        {
+            OMPL_ERROR("%s: %lld x %lld cells of %g m are too many; set a larger cell_size", getName().c_str(),
+                       static_cast<long long>(im.nx), static_cast<long long>(im.ny), im.cell);
+            setup_ = false;
+            return;
+        }
+        im.bins = static_cast<int>(heading_bins_);
+        im.bin_size = 2.0 * M_PI / heading_bins_;
+
+        const double min_step = std::sqrt(2.0) * im.cell * (1.0 + 1e-4);
+        im.step = min_step;
+        if (step_length_ > 0.0)
+        {
+            if (step_length_ < min_step)
+                OMPL_WARN("%s: step_length %g m does not leave a %g m cell; using %g m", getName().c_str(),
+                          step_length_, im.cell, min_step);
+            im.step = std::max(step_length_, min_step);
+        }
+        if (!im.prims.build(im.step, im.radius, curvature_count_, heading_bins_,
+                            im.curve.kind() == curves::CurveKind::ReedsShepp))
+            OMPL_WARN("%s: turning radius %g m is small for steps of %g m; arcs become half turns", getName().c_str(),
+                      im.radius, im.step);
+        im.index.configure(im.nx * im.ny * im.bins);
+
+        im.grid_from_source = source != nullptr;
+        im.grid_stale = false;
+        if (use_obstacle_heuristic_)
+        {
+            if (source == nullptr)
+                grid = sampledGrid(*si_, *im.opt, im.xmin, im.ymin, im.nx, im.ny, im.cell);
+            im.obstacle.setGrid(std::move(grid));
+        }
+        else
+            im.obstacle.setGrid({});
+
+        if (im.curve.kind() == curves::CurveKind::Straight)
+        {
+            im.analytic_space = std::make_shared<ob::DubinsStateSpace>(im.radius);
+            im.analytic_curve = std::make_unique<curves::PlanarCurveModel>(im.analytic_space);
+        }
+        else
+        {
+            im.analytic_space.reset();
+            im.analytic_curve = std::make_unique<curves::PlanarCurveModel>(si_->getStateSpace());
+        }
+        im.configured = true;
+    }
+
+    void HybridAStar::clear()
+    {
+        Planner::clear();
+        impl_->resetSearch();
+        impl_->freeProblemStates();
+        impl_->pdef_seen = nullptr;
+        impl_->grid_stale = impl_->grid_from_source;
+    }
+
+    // ---- solve ----------------------------------------------------------------------------------------------
+
+    ob::PlannerStatus HybridAStar::solve(const ob::PlannerTerminationCondition &ptc)
+    {
+        checkValidity();
+        Impl &im = *impl_;
+        if (pdef_->getOptimizationObjective() != im.opt || !im.configured)
+            setup();
+        if (!im.configured)
+            return ob::PlannerStatus::ABORT;
+        if (im.grid_stale)
+        {
+            if (const auto *source = dynamic_cast<const curves::PlanarCostGridSource *>(im.opt.get()))
+                im.obstacle.setGrid(source->planarCostGrid());
+            im.grid_stale = false;
+        }
+
+        if (im.pdef_seen != pdef_.get())
+        {
+            im.freeProblemStates();
+            im.pdef_seen = pdef_.get();
+        }
+        while (const ob::State *st = pis_.nextStart())
+            im.starts.push_back(si_->cloneState(st));
+        if (im.starts.empty())
+        {
+            OMPL_ERROR("%s: there are no valid start states", getName().c_str());
+            return ob::PlannerStatus::INVALID_START;
+        }
+        const ob::Goal *goal = pdef_->getGoal().get();
+        const auto *sampleable = dynamic_cast<const ob::GoalSampleableRegion *>(goal);
+        if (im.goal_state == nullptr && sampleable != nullptr && sampleable->canSample())
+        {
+            const ob::State *g = pis_.nextGoal(ptc);
+            if (g == nullptr)
+            {
+                OMPL_ERROR("%s: no valid goal state could be sampled", getName().c_str());
+                return ob::PlannerStatus::INVALID_GOAL;
+            }
+            im.goal_state = si_->cloneState(g);
+        }
+        const auto *goal_region = dynamic_cast<const ob::GoalRegion *>(goal);
+
+        im.resetSearch();
+        im.weight = heuristic_weight_;
+        const double non_straight = non_straight_penalty_;
+        const double reverse_pen = reverse_penalty_;
+        const double change_pen = direction_change_penalty_;
+        const bool analytic = im.goal_state != nullptr;
+        curves::Pose2D goal_pose;
+        if (analytic)
+            goal_pose = curves::PlanarCurveModel::pose(im.goal_state);
+
+        im.obstacle_active = false;
+        if (use_obstacle_heuristic_ && im.goal_state != nullptr && !im.obstacle.empty() && !im.obstacle.allZero())
+        {
+            const curves::Pose2D s0 = curves::PlanarCurveModel::pose(im.starts.front());
+            im.obstacle_active = im.obstacle.reset(goal_pose.x, goal_pose.y, s0.x, s0.y);
+            if (!im.obstacle_active)
+                OMPL_DEBUG("%s: the goal lies outside the cost grid or in a blocked cell; no 2D heuristic",
+                           getName().c_str());
+        }
+
+        OMPL_INFORM("%s: planning on %lld x %lld x %d cells of %g m, turning radius %g m, step %g m",
+                    getName().c_str(), static_cast<long long>(im.nx), static_cast<long long>(im.ny), im.bins, im.cell,
+                    im.radius, im.step);
+
+        // Roots.
+        const std::size_t primitive_count = im.prims.size();
+        const std::vector<detail::MotionPrimitive> &prims = im.prims.primitives();
+        for (const ob::State *start : im.starts)
+        {
+            const curves::Pose2D p = curves::PlanarCurveModel::pose(start);
+            if (!im.inBounds(p.x, p.y))
+                continue;
+            const int root = static_cast<int>(im.tables.size());
+            im.tables.emplace_back();
+            im.prims.tabulate(p.yaw, im.tables.back());
+            im.root_yaw.push_back(p.yaw);
+            const double turns = std::floor(curves::wrapAngle(p.yaw) / im.bin_size + 0.5);
+            im.root_bin.push_back(((static_cast<int>(turns) % im.bins) + im.bins) % im.bins);
+            const std::int64_t cell = im.cellOf(p.x, p.y, im.headingBin(root, 0));
+            if (im.index.find(cell) >= 0)
+                continue;
+            Node n;
+            n.x = p.x;
+            n.y = p.y;
+            n.state = im.take();
+            si_->copyState(n.state, start);
+            n.root = root;
+            n.g = im.opt->identityCost().value();
+            n.h = im.heuristic(n.state, n.x, n.y, n.far, ptc);
+            n.key = im.keyOf(n.g, n.h);
+            const int idx = static_cast<int>(im.nodes.size());
+            im.nodes.push_back(n);
+            im.index.insert(cell, idx);
+            im.push({n.key, n.h, idx, n.far});
+        }
+        if (im.nodes.empty())
+        {
+            OMPL_ERROR("%s: no start state lies within the space's bounds", getName().c_str());
+            return ob::PlannerStatus::INVALID_START;
+        }
+
+        ob::State *scratch = im.take();
+        int approx_node = 0;
+        double approx_metric = kInf;
+        std::size_t since_analytic = std::numeric_limits<std::size_t>::max() / 2;
+        const double analytic_spacing = analytic_expansion_ratio_ * im.cell;
+        bool solved = false;
+        std::size_t iteration = 0;
+
+        while (true)
+        {
+            if ((iteration++ & 7U) == 0 && ptc())
+                break;
+            if (im.heap.empty())
+                break;
+            const HeapEntry entry = im.pop();
+            if (entry.node < 0)
+            {
+                solved = true;
+                break;
+            }
+            const auto node_index = static_cast<std::size_t>(entry.node);
+            if (im.nodes[node_index].closed || entry.key != im.nodes[node_index].key)
+                continue;
+            im.nodes[node_index].closed = true;
+            const Node parent = im.nodes[node_index];
+            ++im.expanded;
+
+            double distance = kInf;
+            const bool satisfied = goal->isSatisfied(parent.state, &distance);
+            const double metric = goal_region != nullptr ? distance : parent.h;
+            if (metric < approx_metric)
+            {
+                approx_metric = metric;
+                approx_node = entry.node;
+            }
+            if (satisfied)
+            {
+                im.offer(entry.node, parent.g, nullptr);
+                continue;
+            }
+
+            if (analytic)
+            {
+                const double d = std::hypot(goal_pose.x - parent.x, goal_pose.y - parent.y);
+                const auto interval = static_cast<std::size_t>(std::max(1.0, std::floor(d / analytic_spacing)));
+                if (++since_analytic >= interval)
+                {
+                    since_analytic = 0;
+                    const double bound = im.opt->combineCosts(ob::Cost(parent.g), ob::Cost(parent.h)).value();
+                    if (!parent.far && (!im.have_best || im.better(bound, im.best_cost)))
+                        im.tryAnalytic(entry.node, non_straight, reverse_pen, change_pen);
+                }
+            }
+
+            const detail::PrimitiveDelta *deltas =
+                im.tables[static_cast<std::size_t>(parent.root)].data() + static_cast<std::size_t>(parent.k) * primitive_count;
+            const double root_yaw = im.root_yaw[static_cast<std::size_t>(parent.root)];
+            for (std::size_t p = 0; p < primitive_count; ++p)
+            {
+                const detail::MotionPrimitive &m = prims[p];
+                const double x = parent.x + deltas[p].dx;
+                const double y = parent.y + deltas[p].dy;
+                if (!im.inBounds(x, y))
+                    continue;
+                int k = parent.k + m.bins;
+                k = ((k % im.bins) + im.bins) % im.bins;
+                const std::int64_t cell = im.cellOf(x, y, im.headingBin(parent.root, k));
+                const int existing = im.index.find(cell);
+                if (existing >= 0 && im.nodes[static_cast<std::size_t>(existing)].closed)
+                    continue;
+                setPose(scratch, x, y, root_yaw + k * im.bin_size);
+                if (!si_->isValid(scratch) || !si_->checkMotion(parent.state, scratch))
+                    continue;
+                double c = im.opt->motionCost(parent.state, scratch).value();
+                if (m.turn)
+                    c *= non_straight;
+                if (m.reverse)
+                    c *= reverse_pen;
+                if (parent.moved && parent.reverse != m.reverse && change_pen > 0.0)
+                    c = im.opt->combineCosts(ob::Cost(c), ob::Cost(change_pen)).value();
+                const double g = im.opt->combineCosts(ob::Cost(parent.g), ob::Cost(c)).value();
+                if (existing >= 0 && !im.better(g, im.nodes[static_cast<std::size_t>(existing)].g))
+                    continue;
+                bool far = false;
+                const double h = im.heuristic(scratch, x, y, far, ptc);
+                int child_index = existing;
+                if (existing < 0)
+                {
+                    child_index = static_cast<int>(im.nodes.size());
+                    im.nodes.emplace_back();
+                    im.nodes.back().state = scratch;
+                    im.index.insert(cell, child_index);
+                    scratch = im.take();
+                }
+                else
+                    std::swap(im.nodes[static_cast<std::size_t>(existing)].state, scratch);
+                Node &child = im.nodes[static_cast<std::size_t>(child_index)];
+                child.x = x;
+                child.y = y;
+                child.g = g;
+                child.h = h;
+                child.key = im.keyOf(g, h);
+                child.edge = c;
+                child.parent = entry.node;
+                child.k = k;
+                child.root = parent.root;
+                child.reverse = m.reverse;
+                child.moved = true;
+                child.far = far;
+                im.push({child.key, h, child_index, far});
+            }
+        }
+        im.heuristic_cells = im.obstacle_active ? im.obstacle.settledCount() : 0;
+
+        if (im.have_best)
+        {
+            auto path = im.buildPath(im.best_node, im.best_tail);
+            pdef_->addSolutionPath(path, false, 0.0, getName());
+            OMPL_INFORM("%s: %s solution of cost %g after %zu expansions (%zu heuristic cells)", getName().c_str(),
+                        solved ? "optimal" : "first", im.best_cost, im.expanded, im.heuristic_cells);
+            return ob::PlannerStatus::EXACT_SOLUTION;
+        }
+        auto path = im.buildPath(approx_node, {});
+        double difference = approx_metric;
+        if (!std::isfinite(difference))
+            goal->isSatisfied(im.nodes[static_cast<std::size_t>(approx_node)].state, &difference);
+        pdef_->addSolutionPath(path, true, difference, getName());
+        OMPL_INFORM("%s: approximate solution (goal distance %g) after %zu expansions", getName().c_str(), difference,
+                    im.expanded);
+        return ob::PlannerStatus::APPROXIMATE_SOLUTION;
+    }
+
+    void HybridAStar::getPlannerData(ob::PlannerData &data) const
+    {
+        Planner::getPlannerData(data);
+        const Impl &im = *impl_;
+        for (const Node &n : im.nodes)
+        {
+            if (n.parent < 0)
+                data.addStartVertex(ob::PlannerDataVertex(n.state));
+            else
+                data.addEdge(ob::PlannerDataVertex(im.nodes[static_cast<std::size_t>(n.parent)].state),
+                             ob::PlannerDataVertex(n.state), ob::PlannerDataEdge(), ob::Cost(n.edge));
+        }
+        if (im.last_path && im.have_best && im.last_path_node >= 0)
+        {
+            const ob::State *node_state = im.nodes[static_cast<std::size_t>(im.last_path_node)].state;
+            if (im.last_tail == 0)
+                data.addGoalVertex(ob::PlannerDataVertex(node_state));
+            else
+            {
+                // The analytic tail: the path's own states after the node it starts from.
+                const std::vector<ob::State *> &states = im.last_path->getStates();
+                const std::size_t first_tail = states.size() - im.last_tail;
+                for (std::size_t i = first_tail; i < states.size(); ++i)
+                    data.addEdge(ob::PlannerDataVertex(i == first_tail ? node_state : states[i - 1]),
+                                 ob::PlannerDataVertex(states[i]));
+                data.addGoalVertex(ob::PlannerDataVertex(states.back()));
+            }
+        }
+    }
+}  // namespace trav::planners

@@ -1,0 +1,39 @@
+#!/usr/bin/env bash
+# The test command: installs the Debian packages, builds trav and runs every test.
+#   scripts/test.sh           Release build + ctest, then ASan+UBSan build + ctest, then TSan on the
+#                             threaded tests (what CI runs)
+#   scripts/test.sh --quick   the Release build and its tests only
+set -euo pipefail
+cd "$(dirname "$0")/.."
+ROOT=$(pwd)
+JOBS=${TRAV_JOBS:-$(nproc)}
+QUICK=0
+[ "${1:-}" = "--quick" ] && QUICK=1
+
+bash scripts/install-deps.sh
+
+build_and_test() {  # name, ctest filter ('' = all), cmake args...
+  local name=$1 filter=$2
+  shift 2
+  local dir="$ROOT/build/$name"
+  echo "=== trav tests: $name ==="
+  cmake -S "$ROOT" -B "$dir" -G Ninja "$@" >"$dir.configure.log" 2>&1 || { cat "$dir.configure.log"; return 1; }
+  cmake --build "$dir" -j "$JOBS"
+  if [ -n "$filter" ]; then
+    ctest --test-dir "$dir" --output-on-failure -j "$JOBS" -R "$filter"
+  else
+    ctest --test-dir "$dir" --output-on-failure -j "$JOBS"
+  fi
+}
+
+mkdir -p build
+build_and_test release "" -DCMAKE_BUILD_TYPE=Release
+if [ "$QUICK" -eq 0 ]; then
+  export ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1
+  build_and_test asan-ubsan "" -DCMAKE_BUILD_TYPE=RelWithDebInfo -DTRAV_SANITIZE=ON \
+    -DTRAV_BUILD_BENCHMARKS=OFF -DTRAV_INSTALL_TEST=OFF
+  export TSAN_OPTIONS=halt_on_error=1:second_deadlock_stack=1
+  build_and_test tsan "Concurrent|Thread|CostLayer" -DCMAKE_BUILD_TYPE=RelWithDebInfo -DTRAV_TSAN=ON \
+    -DTRAV_BUILD_BENCHMARKS=OFF -DTRAV_BUILD_DEMOS=OFF -DTRAV_INSTALL_TEST=OFF
+fi
+echo "=== trav tests: all passed ==="

@@ -1,0 +1,9 @@
+if(NOT TRAV_BUILD_DEMOS)
+  return()
+endif()
+trav_add_test(trav_cli_tests
+  SOURCES CliTest.cpp BenchmarkRunnerTest.cpp
+  LIBS trav_app trav::io)
+target_compile_definitions(trav_cli_tests PRIVATE TRAV_CLI="$<TARGET_FILE:trav>"
+  TRAV_EMBED_EXAMPLE="$<TARGET_FILE:trav_embed_example>")
+add_dependencies(trav_cli_tests trav trav_embed_example)

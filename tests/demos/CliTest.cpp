@@ -1,0 +1,184 @@
+// The trav command line, end to end: a plan on a small map, and every bad input -> exit code 2, a
+// message naming what is wrong, and no output files.
+#include "trav/core/TraversabilityMap.h"
+#include "trav/io/RecordedMapIO.h"
+
+#include <nlohmann/json.hpp>
+
+#include <gtest/gtest.h>
+
+#include <sys/wait.h>
+
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <string>
+
+namespace trav
+{
+    namespace fs = std::filesystem;
+
+    namespace
+    {
+        struct Outcome
+        {
+            int exit_code = -1;
+            std::string output;  // stdout + stderr
+        };
+
+        Outcome runCommand(const std::string &arguments)
+        {
+            const std::string command = std::string(TRAV_CLI) + " " + arguments + " 2>&1";
+            Outcome outcome;
+            FILE *pipe = popen(command.c_str(), "r");
+            if (pipe == nullptr)
+                return outcome;
+            char buffer[4096];
+            while (std::fgets(buffer, sizeof buffer, pipe) != nullptr)
+                outcome.output += buffer;
+            const int status = pclose(pipe);
+            outcome.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+            return outcome;
+        }
+
+        // A 40 m x 30 m map (0.2 m cells) with a wall that leaves a gap at the top.
+        class CliTest : public ::testing::Test
+        {
+        protected:
+            void SetUp() override
+            {
+                dir_ = fs::temp_directory_path() / ("trav_cli_test_" + std::to_string(::getpid()) + "_" +
+                                                   ::testing::UnitTest::GetInstance()->current_test_info()->name());
+                fs::remove_all(dir_);
+                fs::create_directories(dir_);
+                TraversabilityMap map(GridGeometry(0.2, {0.0, 0.0}, 200, 150));
+                for (int y = 0; y < 150; ++y)
+                    for (int x = 0; x < 200; ++x)
+                    {
+                        const bool wall = x >= 95 && x < 105 && y < 100;
+                        map.setObserved({x, y}, wall ? 0.0F : (y < 40 ? 0.6F : 1.0F), wall);
+                    }
+                map_ = (dir_ / "map.yaml").string();
+                io::saveRecordedMap(map, map_);
+            }
+            void TearDown() override
+            {
+                fs::remove_all(dir_);
+            }
+            std::string out() const
+            {
+                return (dir_ / "out").string();
+            }
+            bool outputWritten() const
+            {
+                return fs::exists(dir_ / "out");
+            }
+
+            fs::path dir_;
+            std::string map_;
+        };
+    }  // namespace
+
+    TEST_F(CliTest, HelpListsTheCommandsAndTheirOptions)
+    {
+        const Outcome top = runCommand("--help");
+        EXPECT_EQ(top.exit_code, 0);
+        EXPECT_NE(top.output.find("plan"), std::string::npos);
+        EXPECT_NE(top.output.find("bench"), std::string::npos);
+        const Outcome plan = runCommand("plan --help");
+        EXPECT_EQ(plan.exit_code, 0);
+        for (const char *option : {"--map", "--start", "--goal", "--planner", "--space", "--time", "--footprint",
+                                   "--turning-radius", "--out"})
+            EXPECT_NE(plan.output.find(option), std::string::npos) << option;
+    }
+
+    TEST_F(CliTest, PlansAroundTheWallAndWritesPathPictureAndSummary)
+    {
+        const Outcome outcome = runCommand("plan --map " + map_ + " --start 5,10,0 --goal 35,10,0 --planner hybrid_astar "
+                                           "--space reeds_shepp --turning-radius 4 --time 5 --out " + out());
+        ASSERT_EQ(outcome.exit_code, 0) << outcome.output;
+        std::ifstream summary_file(out() + "/summary.json");
+        const nlohmann::json summary = nlohmann::json::parse(summary_file);
+        EXPECT_EQ(summary["planner"], "hybrid_astar");
+        EXPECT_TRUE(summary["solved"].get<bool>());
+        EXPECT_TRUE(summary["exact"].get<bool>());
+        EXPECT_TRUE(summary["collision_free"].get<bool>());
+        // Around the top end of the wall (y = 20 m): two legs of about 18 m, not the 30 m straight line.
+        EXPECT_GT(summary["length_m"].get<double>(), 36.0);
+        EXPECT_GE(summary["cost"].get<double>(), summary["length_m"].get<double>());
+        EXPECT_TRUE(fs::exists(out() + "/plan.png"));
+
+        std::ifstream csv(out() + "/path.csv");
+        std::string line;
+        std::getline(csv, line);
+        EXPECT_EQ(line, "x,y,yaw");
+        double px = 0, py = 0, highest = 0;
+        int rows = 0;
+        while (std::getline(csv, line))
+        {
+            double x = 0, y = 0, yaw = 0;
+            ASSERT_EQ(std::sscanf(line.c_str(), "%lf,%lf,%lf", &x, &y, &yaw), 3) << line;
+            if (rows++ > 0)
+                ASSERT_LE(std::hypot(x - px, y - py), 0.1 + 1e-6) << "states more than half a cell apart";
+            px = x;
+            py = y;
+            highest = std::max(highest, y);
+        }
+        EXPECT_GT(highest, 20.0);
+        EXPECT_NEAR(px, 35.0, 1e-6);
+    }
+
+    TEST_F(CliTest, BadInputsExitWithTwoNameTheProblemAndWriteNothing)
+    {
+        fs::create_directories(dir_ / "broken");
+        std::ofstream(dir_ / "broken" / "no_resolution.yaml") << "image: x.pgm\norigin: [0, 0, 0]\nnegate: 0\n"
+                                                                  "occupied_thresh: 0.65\nfree_thresh: 0.196\n";
+        std::ofstream(dir_ / "broken" / "bad.map") << "type octile\nheight 2\nwidth 3\nmap\n...\n.X.\n";
+        const std::string base = " --out " + out();
+        const struct
+        {
+            std::string arguments;
+            std::string expected;
+        } cases[] = {
+            {"plan --map " + (dir_ / "missing.yaml").string() + " --start 5,10,0 --goal 35,10,0", "missing.yaml"},
+            {"plan --map " + (dir_ / "broken" / "no_resolution.yaml").string() + " --start 5,10,0 --goal 35,10,0", "resolution"},
+            {"plan --map " + (dir_ / "broken" / "bad.map").string() + " --start 1,1,0 --goal 2,1,0", "bad.map"},
+            {"plan --map " + map_ + " --start 5,10 --goal 35,10,0", "--start"},
+            {"plan --map " + map_ + " --start nan,10,0 --goal 35,10,0", "--start"},
+            {"plan --map " + map_ + " --start 5,10,0 --goal 99,10,0", "outside the map"},
+            {"plan --map " + map_ + " --start 20,10,0 --goal 35,10,0", "cell"},  // in the wall
+            {"plan --map " + map_ + " --start 5,10,0 --goal 35,10,0 --planner astar", "unknown planner"},
+            {"plan --map " + map_ + " --start 5,10,0 --goal 35,10,0 --space se3", "se3"},
+            {"plan --map " + map_ + " --start 5,10,0 --goal 35,10,0 --footprint 4,-2,1", "width"},
+            {"plan --map " + map_ + " --start 5,10,0 --goal 35,10,0 --turning-radius 0", "turning_radius"},
+            {"plan --map " + map_ + " --start 5,10,0", "--goal"},
+        };
+        for (const auto &c : cases)
+        {
+            const Outcome outcome = runCommand(c.arguments + base);
+            EXPECT_EQ(outcome.exit_code, 2) << c.arguments << "\n" << outcome.output;
+            EXPECT_NE(outcome.output.find(c.expected), std::string::npos) << c.arguments << "\n" << outcome.output;
+            EXPECT_FALSE(outputWritten()) << c.arguments;
+        }
+    }
+
+    TEST_F(CliTest, EmbeddingExampleRunsOnARecordedMap)
+    {
+        const std::string command = std::string(TRAV_EMBED_EXAMPLE) + " " + map_ + " 5 25 0 35 25 0 > " +
+                                    (dir_ / "embed.txt").string() + " 2>&1";
+        ASSERT_EQ(std::system(command.c_str()), 0);
+        std::ifstream text(dir_ / "embed.txt");
+        const std::string all((std::istreambuf_iterator<char>(text)), std::istreambuf_iterator<char>());
+        EXPECT_NE(all.find("cost "), std::string::npos) << all;
+    }
+
+    TEST_F(CliTest, ExportsANav2Costmap)
+    {
+        const std::string yaml = (dir_ / "cost.yaml").string();
+        const Outcome outcome = runCommand("export-costmap --map " + map_ + " --out " + yaml + " --inscribed-radius 0.5");
+        ASSERT_EQ(outcome.exit_code, 0) << outcome.output;
+        EXPECT_TRUE(fs::exists(yaml));
+        EXPECT_TRUE(fs::exists(dir_ / "cost.png"));
+    }
+}  // namespace trav

@@ -1,0 +1,9 @@
+trav_add_test(trav_io_tests
+  SOURCES
+    AtomicFileTest.cpp
+    MapServerIOTest.cpp
+    RecordedMapIOTest.cpp
+    MovingAiIOTest.cpp
+    CostmapExportTest.cpp
+    BundledMapsTest.cpp
+  LIBS trav::io opencv_core opencv_imgcodecs)
