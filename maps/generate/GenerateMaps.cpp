@@ -33,10 +33,10 @@ namespace
     struct OffroadSpec
     {
         std::string name;
-        int cells = 300;           ///< cells per side
-        double resolution = 0.2;   ///< [m]
+        int cells = 300;          ///< cells per side
+        double resolution = 0.2;  ///< [m]
         std::uint32_t seed = 1;
-        int roads = 1;             ///< winding roads: the first runs west-east, the second south-north
+        int roads = 1;  ///< winding roads: the first runs west-east, the second south-north
         int trees = 60;
         int rocks = 40;
         int boulder_clusters = 3;
@@ -167,8 +167,8 @@ namespace
     void traceRoad(Canvas &c, int index, std::mt19937 &random)
     {
         const std::vector<double> shape = {uniform(random, 0.12, 0.18), uniform(random, 0.8, 1.3),
-                                           uniform(random, 0.0, 1.0),  uniform(random, 0.03, 0.06),
-                                           uniform(random, 2.0, 3.5),  uniform(random, 0.0, 1.0)};
+                                           uniform(random, 0.0, 1.0),   uniform(random, 0.03, 0.06),
+                                           uniform(random, 2.0, 3.5),   uniform(random, 0.0, 1.0)};
         const double step = c.spec.resolution / 2.0;
         const int samples = static_cast<int>(std::ceil(1.6 * c.side() / step));
         for (int i = 0; i <= samples; ++i)
@@ -188,7 +188,8 @@ namespace
             {
                 const double d = c.road_distance(x, y);
                 if (d <= kRoadHalfWidth)
-                    c.map.setObserved({x, y}, quantised(0.94 + 0.02 * valueNoise(c.centre(x, y), 4.0, c.spec.seed + 4), 0.01));
+                    c.map.setObserved({x, y},
+                                      quantised(0.94 + 0.02 * valueNoise(c.centre(x, y), 4.0, c.spec.seed + 4), 0.01));
                 else if (d <= kRoadReach)
                     c.map.setObserved({x, y}, 0.85F);
             }
@@ -271,7 +272,8 @@ namespace
             if (!clear)
                 continue;
             for (int i = 0; i <= samples; ++i)
-                stampLethalDisc(c, start + (end - start) * (static_cast<double>(i) / samples), 0.75 * c.spec.resolution);
+                stampLethalDisc(c, start + (end - start) * (static_cast<double>(i) / samples),
+                                0.75 * c.spec.resolution);
             return;
         }
         throw trav::InputError("map generator: no room for a fence");

@@ -18,6 +18,8 @@
 #include <ompl/util/Exception.h>
 
 #include <algorithm>
+#include <cstdio>
+#include <cstdlib>
 #include <cmath>
 #include <limits>
 #include <string>
@@ -146,7 +148,7 @@ namespace trav::planners
         std::vector<ob::State *> tail_states;
         std::vector<ob::State *> tail_view;
 
-        std::size_t expanded = 0;
+        std::size_t expanded = 0; std::size_t dbg_first = 0;
         std::size_t heuristic_cells = 0;
         std::shared_ptr<og::PathGeometric> last_path;
         int last_path_node = -1;
@@ -184,7 +186,7 @@ namespace trav::planners
             tables.clear();
             root_yaw.clear();
             root_bin.clear();
-            have_best = false;
+            have_best = false; dbg_first = 0;
             best_node = -1;
             best_tail.clear();
             expanded = 0;
@@ -280,6 +282,7 @@ namespace trav::planners
             else
                 best_tail.clear();
             push({cost, -1.0, -1, false});
+            if (dbg_first == 0) dbg_first = expanded;
         }
 
         /// Penalised cost of one piece of a connection, with its driving direction.
@@ -929,6 +932,8 @@ namespace trav::planners
             }
         }
         im.heuristic_cells = im.obstacle_active ? im.obstacle.settledCount() : 0;
+        if (std::getenv("HA_DEBUG")) { bool f; double hobj = im.goal_state ? im.opt->motionCostHeuristic(im.nodes[0].state, im.goal_state).value() : 0; double h2 = im.obstacle_active ? im.obstacle.lowerBound(im.nodes[0].x, im.nodes[0].y, nullptr) : 0; (void)f;
+          fprintf(stderr, "h_start %.2f (obj %.2f, grid %.2f) best %.2f first_at %zu\n", im.nodes[0].h, hobj, h2, im.have_best ? im.best_cost : -1.0, im.dbg_first); }
 
         if (im.have_best)
         {

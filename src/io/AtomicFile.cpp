@@ -35,8 +35,7 @@ namespace trav::io
         std::string temporaryNameFor(const fs::path &target, std::mt19937 &random)
         {
             std::ostringstream name;
-            name << '.' << target.filename().string() << ".tmp" << std::hex << random()
-                 << target.extension().string();
+            name << '.' << target.filename().string() << ".tmp" << std::hex << random() << target.extension().string();
             return (fs::path(folderOf(target)) / name.str()).string();
         }
 
@@ -119,8 +118,8 @@ namespace trav::io
         void renameOver(const std::string &temp, const std::string &target)
         {
             if (std::rename(temp.c_str(), target.c_str()) != 0)
-                throw InputError("cannot write '" + target + "': rename from its temporary file failed: " +
-                                 systemError(errno));
+                throw InputError("cannot write '" + target +
+                                 "': rename from its temporary file failed: " + systemError(errno));
         }
     }  // namespace
 

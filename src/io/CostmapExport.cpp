@@ -48,7 +48,7 @@ namespace trav::io
             return false;
         }
 
-        void markInscribed(const TraversabilityMap &map, double radius, CostLayer &costs)
+        void markInscribed(const TraversabilityMap &map, double radius, Nav2CostLayer &costs)
         {
             const std::vector<Offset> offsets = discOffsets(radius, map.geometry().resolution());
             const GridGeometry &g = map.geometry();
@@ -69,7 +69,7 @@ namespace trav::io
                 }
         }
 
-        cv::Mat costImage(const CostLayer &costs)
+        cv::Mat costImage(const Nav2CostLayer &costs)
         {
             const int rows = static_cast<int>(costs.cols());
             const int cols = static_cast<int>(costs.rows());
@@ -98,11 +98,11 @@ namespace trav::io
         return static_cast<std::uint8_t>(std::lround(nav2_cost::kMaxTraversable * (1.0 - p)));
     }
 
-    CostLayer costmapValues(const TraversabilityMap &map, const CostmapExportOptions &options)
+    Nav2CostLayer costmapValues(const TraversabilityMap &map, const CostmapExportOptions &options)
     {
         throwIfInvalid(options, "CostmapExportOptions");
         const GridGeometry &g = map.geometry();
-        CostLayer costs(g.sizeX(), g.sizeY());
+        Nav2CostLayer costs(g.sizeX(), g.sizeY());
         for (int y = 0; y < g.sizeY(); ++y)
             for (int x = 0; x < g.sizeX(); ++x)
             {

@@ -36,8 +36,7 @@ namespace trav::io
                 return MapMode::Scale;
             if (name == "raw")
                 return MapMode::Raw;
-            fields.fail("mode", "unknown mode '" + fields.node("mode").Scalar() +
-                                    "' (expected trinary, scale or raw)");
+            fields.fail("mode", "unknown mode '" + fields.node("mode").Scalar() + "' (expected trinary, scale or raw)");
         }
 
         void readOrigin(const detail::YamlFields &fields, MapServerMetadata &metadata)
@@ -46,8 +45,8 @@ namespace trav::io
             metadata.origin = Eigen::Vector2d(origin[0], origin[1]);
             metadata.origin_yaw = origin[2];
             if (origin[2] != 0.0)
-                fields.fail("origin", "yaw " + detail::formatNumber(origin[2]) +
-                                          " rad is not 0: rotated maps are not supported");
+                fields.fail("origin",
+                            "yaw " + detail::formatNumber(origin[2]) + " rad is not 0: rotated maps are not supported");
         }
 
         void readThresholds(const detail::YamlFields &fields, MapServerMetadata &metadata)
@@ -297,8 +296,8 @@ namespace trav::io
         const std::string yaml =
             scale ? detail::mapServerYamlText(detail::fileNameOf(image_path), map.geometry(), MapMode::Scale, false,
                                               1.0, 0.0)
-                  : detail::mapServerYamlText(detail::fileNameOf(image_path), map.geometry(), MapMode::Trinary,
-                                              false, detail::kTrinaryOccupiedThresh, detail::kTrinaryFreeThresh);
+                  : detail::mapServerYamlText(detail::fileNameOf(image_path), map.geometry(), MapMode::Trinary, false,
+                                              detail::kTrinaryOccupiedThresh, detail::kTrinaryFreeThresh);
         writeFilesAtomically({
             {image_path,
              [&](const std::string &temp) {

@@ -215,8 +215,8 @@ namespace trav::io
         {
             if (column >= s.map_width || row >= s.map_height)
                 lines.fail(std::string(what) + " (" + std::to_string(column) + ", " + std::to_string(row) +
-                           ") lies outside the " + std::to_string(s.map_width) + " x " +
-                           std::to_string(s.map_height) + " map");
+                           ") lies outside the " + std::to_string(s.map_width) + " x " + std::to_string(s.map_height) +
+                           " map");
         }
 
         MovingAiScenario parseScenario(const LineReader &lines, const std::vector<std::string> &fields)
@@ -224,7 +224,8 @@ namespace trav::io
             constexpr std::size_t kFields = 9;
             if (fields.size() != kFields)
                 lines.fail("a scenario has 9 fields (bucket, map, width, height, start x, start y, goal x, goal y, "
-                           "optimal length), got " + std::to_string(fields.size()));
+                           "optimal length), got " +
+                           std::to_string(fields.size()));
             MovingAiScenario s;
             s.bucket = scenarioInt(lines, fields[0], "bucket");
             s.map = fields[1];

@@ -42,8 +42,8 @@ namespace trav::io
         {
             return detail::mapServerYamlText(detail::fileNameOf(trinary), map.geometry(), MapMode::Trinary, false,
                                              detail::kTrinaryOccupiedThresh, detail::kTrinaryFreeThresh) +
-                   "trav:\n  format: " + kRecordedMapFormat + "\n  probability: " +
-                   detail::quoted(detail::fileNameOf(probability)) +
+                   "trav:\n  format: " + kRecordedMapFormat +
+                   "\n  probability: " + detail::quoted(detail::fileNameOf(probability)) +
                    "\n  lethal: " + detail::quoted(detail::fileNameOf(lethal)) + '\n';
         }
 
@@ -69,8 +69,8 @@ namespace trav::io
             const detail::YamlFields trav(top.node("trav"), yaml_path, "trav.");
             const std::string format = trav.requireString("format");
             if (format != kRecordedMapFormat)
-                trav.fail("format", "unsupported format '" + format + "' (this version reads " +
-                                        kRecordedMapFormat + ")");
+                trav.fail("format",
+                          "unsupported format '" + format + "' (this version reads " + kRecordedMapFormat + ")");
             const std::string folder = detail::folderOf(yaml_path);
             return {detail::resolveAgainst(folder, trav.requireString("probability")),
                     detail::resolveAgainst(folder, trav.requireString("lethal"))};
@@ -111,8 +111,8 @@ namespace trav::io
                 {
                     const std::uint8_t mark = lethal_pixels(x, y);
                     if (mark != 0 && mark != kLethalValue)
-                        throw InputError(pixelName(files.lethal, x, y, encoded.cols()) + " is " +
-                                         std::to_string(mark) + ", expected 0 or 255");
+                        throw InputError(pixelName(files.lethal, x, y, encoded.cols()) + " is " + std::to_string(mark) +
+                                         ", expected 0 or 255");
                     if (encoded(x, y) == kUnobservedValue)
                     {
                         if (mark != 0)
@@ -160,7 +160,8 @@ namespace trav::io
     {
         const MapServerMetadata metadata = loadMapServerYaml(yaml_path);
         const RecordedFields files = readTravBlock(detail::loadYamlFile(yaml_path, "map YAML"), yaml_path);
-        const cv::Mat probability = readSingleChannel(files.probability, "trav.probability", yaml_path, CV_16U, "16-bit");
+        const cv::Mat probability =
+            readSingleChannel(files.probability, "trav.probability", yaml_path, CV_16U, "16-bit");
         const cv::Mat lethal = readSingleChannel(files.lethal, "trav.lethal", yaml_path, CV_8U, "8-bit");
         requireSameSize(probability, lethal, files);
         const GridGeometry geometry = detail::geometryOf(metadata, probability.cols, probability.rows);

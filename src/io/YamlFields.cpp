@@ -29,11 +29,14 @@ namespace trav::io::detail
     }
 
     YamlFields::YamlFields(YAML::Node node, std::string file, std::string prefix)
-      : node_(std::move(node)), file_(std::move(file)), prefix_(std::move(prefix))
+      : node_(std::move(node))
+      , file_(std::move(file))
+      , prefix_(std::move(prefix))
     {
         if (!node_.IsMap())
         {
-            const std::string where = prefix_.empty() ? "the document" : "field '" + prefix_.substr(0, prefix_.size() - 1) + "'";
+            const std::string where =
+                prefix_.empty() ? "the document" : "field '" + prefix_.substr(0, prefix_.size() - 1) + "'";
             throw InputError("'" + file_ + "': " + where + " must be a mapping of keys to values");
         }
     }

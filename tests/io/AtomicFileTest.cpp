@@ -51,8 +51,9 @@ namespace trav::io
                      std::runtime_error);
         EXPECT_EQ(readText(dir.file("keep.txt")), "old");
         EXPECT_EQ(dir.entries(), (std::vector<std::string>{"keep.txt"}));
-        EXPECT_THROW(writeFileAtomically(dir.file("new.txt"), [](const std::string &) { throw std::runtime_error("x"); }),
-                     std::runtime_error);
+        EXPECT_THROW(
+            writeFileAtomically(dir.file("new.txt"), [](const std::string &) { throw std::runtime_error("x"); }),
+            std::runtime_error);
         EXPECT_EQ(dir.entries(), (std::vector<std::string>{"keep.txt"}));
     }
 
@@ -70,9 +71,9 @@ namespace trav::io
     {
         TempDir dir;
         writeText(dir.file("a.txt"), "old a");
-        EXPECT_THROW(writeFilesAtomically({{dir.file("a.txt"), textWriter("new a")},
-                                           {dir.file("b.txt"),
-                                            [](const std::string &) { throw std::runtime_error("b failed"); }}}),
+        EXPECT_THROW(writeFilesAtomically(
+                         {{dir.file("a.txt"), textWriter("new a")},
+                          {dir.file("b.txt"), [](const std::string &) { throw std::runtime_error("b failed"); }}}),
                      std::runtime_error);
         EXPECT_EQ(readText(dir.file("a.txt")), "old a");
         EXPECT_EQ(dir.entries(), (std::vector<std::string>{"a.txt"}));

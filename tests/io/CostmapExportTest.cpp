@@ -51,7 +51,7 @@ namespace trav::io
 
     TEST(Costmap, ValuesWithoutInflation)
     {
-        const CostLayer costs = costmapValues(ringMap());
+        const Nav2CostLayer costs = costmapValues(ringMap());
         EXPECT_EQ(costs(2, 2), 254);
         EXPECT_EQ(costs(0, 0), 255);
         EXPECT_EQ(costs(3, 3), 255);
@@ -64,24 +64,24 @@ namespace trav::io
     TEST(Costmap, InscribedRingByCentreDistance)
     {
         // One cell (0.5 m): the four edge neighbours only.
-        const CostLayer one = costmapValues(ringMap(), radius(0.5));
+        const Nav2CostLayer one = costmapValues(ringMap(), radius(0.5));
         for (const auto &[x, y] : {std::pair{1, 2}, {3, 2}, {2, 1}, {2, 3}})
             EXPECT_EQ(one(x, y), 253) << x << ", " << y;
         EXPECT_EQ(one(1, 1), 0);
         EXPECT_EQ(one(2, 2), 254);
         // 0.75 m: the diagonals (0.707 m) too, but the unobserved diagonal stays unknown.
-        const CostLayer diagonal = costmapValues(ringMap(), radius(0.75));
+        const Nav2CostLayer diagonal = costmapValues(ringMap(), radius(0.75));
         EXPECT_EQ(diagonal(1, 1), 253);
         EXPECT_EQ(diagonal(3, 1), 253);
         EXPECT_EQ(diagonal(1, 3), 253);
         EXPECT_EQ(diagonal(3, 3), 255);
         EXPECT_EQ(diagonal(0, 2), 0);  // 1.0 m away
         // Exactly two cells (1.0 m) reaches (0, 2), not (0, 1) at 1.118 m.
-        const CostLayer two = costmapValues(ringMap(), radius(1.0));
+        const Nav2CostLayer two = costmapValues(ringMap(), radius(1.0));
         EXPECT_EQ(two(0, 2), 253);
         EXPECT_EQ(two(2, 4), 253);
         EXPECT_EQ(two(0, 1), 0);
-        EXPECT_EQ(two(4, 4), 126);  // 1.414 m away keeps its cost
+        EXPECT_EQ(two(4, 4), 126);            // 1.414 m away keeps its cost
         EXPECT_EQ((two == 253).count(), 11);  // 12 cells within 1 m, less the unobserved (3, 3)
     }
 
@@ -91,11 +91,12 @@ namespace trav::io
         for (int y = 0; y < 20; ++y)
             for (int x = 0; x < 30; ++x)
             {
-                const bool block = (x >= 5 && x < 15 && y >= 4 && y < 12) || (x - 22) * (x - 22) + (y - 10) * (y - 10) < 9;
+                const bool block =
+                    (x >= 5 && x < 15 && y >= 4 && y < 12) || (x - 22) * (x - 22) + (y - 10) * (y - 10) < 9;
                 map.setObserved({x, y}, 0.8F, block);
             }
         const double r = 0.7;
-        const CostLayer costs = costmapValues(map, radius(r));
+        const Nav2CostLayer costs = costmapValues(map, radius(r));
         for (int y = 0; y < 20; ++y)
             for (int x = 0; x < 30; ++x)
             {
@@ -129,7 +130,7 @@ namespace trav::io
         EXPECT_EQ(grid.values(1, 1), 0);    // free 0 -> free
         EXPECT_EQ(grid.values(4, 4), 49);   // 126 -> rint(49.41)
         EXPECT_EQ(grid.values(4, 0), 74);   // 189 -> rint(74.12)
-        const CostLayer costs = costmapValues(map, radius(0.5));
+        const Nav2CostLayer costs = costmapValues(map, radius(0.5));
         for (int y = 0; y < 5; ++y)
             for (int x = 0; x < 5; ++x)
             {

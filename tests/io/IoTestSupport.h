@@ -92,8 +92,8 @@ namespace trav::io::test
     inline std::string mapYaml(const std::map<std::string, std::optional<std::string>> &changes = {})
     {
         std::vector<std::pair<std::string, std::string>> fields = {
-            {"image", "map.pgm"},         {"resolution", "0.5"},       {"origin", "[1.0, -2.0, 0.0]"},
-            {"negate", "0"},              {"occupied_thresh", "0.65"}, {"free_thresh", "0.196"}};
+            {"image", "map.pgm"}, {"resolution", "0.5"},       {"origin", "[1.0, -2.0, 0.0]"},
+            {"negate", "0"},      {"occupied_thresh", "0.65"}, {"free_thresh", "0.196"}};
         for (const auto &[key, value] : changes)
         {
             auto it = std::find_if(fields.begin(), fields.end(), [&](const auto &f) { return f.first == key; });

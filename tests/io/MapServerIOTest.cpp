@@ -44,9 +44,9 @@ namespace trav::io
             return image;
         }
 
-        // Top row: 0, 255, 205; bottom row: 89, 254, 90. occ = 1 - v/255:
-        // 0 -> 1.0, 255 -> 0.0, 205 -> 0.19608, 89 -> 0.65098, 254 -> 0.00392, 90 -> 0.64706.
-        const std::vector<std::vector<int>> kTrinaryPixels = {{0, 255, 205}, {89, 254, 90}};
+        // Top row: 255, 0, 205; bottom row: 89, 254, 90. occ = 1 - v/255:
+        // 255 -> 0.0, 0 -> 1.0, 205 -> 0.19608, 89 -> 0.65098, 254 -> 0.00392, 90 -> 0.64706.
+        const std::vector<std::vector<int>> kTrinaryPixels = {{255, 0, 205}, {89, 254, 90}};
     }  // namespace
 
     TEST(MapServerYaml, ReadsEveryKeyAndResolvesTheImageAgainstTheYamlFolder)
@@ -98,18 +98,12 @@ namespace trav::io
     {
         TempDir dir;
         const std::vector<std::tuple<std::string, std::string, std::string>> cases = {
-            {"image", "[a, b]", "wrong type"},
-            {"resolution", "abc", "wrong type"},
-            {"resolution", "[0.5]", "wrong type"},
-            {"origin", "1.0", "wrong type"},
-            {"origin", "[1.0, 2.0]", "3 numbers"},
-            {"origin", "[1.0, x, 0.0]", "not a number"},
-            {"origin", "{x: 1}", "wrong type"},
-            {"negate", "maybe", "wrong type"},
-            {"negate", "0.5", "wrong type"},
-            {"occupied_thresh", "high", "wrong type"},
-            {"free_thresh", "[0.1]", "wrong type"},
-            {"mode", "[trinary]", "wrong type"},
+            {"image", "[a, b]", "wrong type"},      {"resolution", "abc", "wrong type"},
+            {"resolution", "[0.5]", "wrong type"},  {"origin", "1.0", "wrong type"},
+            {"origin", "[1.0, 2.0]", "3 numbers"},  {"origin", "[1.0, x, 0.0]", "not a number"},
+            {"origin", "{x: 1}", "wrong type"},     {"negate", "maybe", "wrong type"},
+            {"negate", "0.5", "wrong type"},        {"occupied_thresh", "high", "wrong type"},
+            {"free_thresh", "[0.1]", "wrong type"}, {"mode", "[trinary]", "wrong type"},
         };
         int i = 0;
         for (const auto &[key, value, why] : cases)
@@ -170,8 +164,9 @@ namespace trav::io
         const OccupancyGrid grid = loadMapServerOccupancy(dir.file("map.yaml"));
         EXPECT_EQ(grid.geometry, GridGeometry(0.5, {1.0, -2.0}, 3, 2));
         // Image row 0 (top) is y = 1.
-        expectValues(grid, {{100, 0, -1}, {100, 0, -1}});
-        EXPECT_EQ(grid.values(0, 1), 100);  // top-left pixel 0 (black)
+        expectValues(grid, {{0, 100, -1}, {100, 0, -1}});
+        EXPECT_EQ(grid.values(0, 1), 0);    // top-left pixel 255 (white)
+        EXPECT_EQ(grid.values(0, 0), 100);  // bottom-left pixel 89
         EXPECT_EQ(grid.values(2, 0), -1);   // bottom-right pixel 90
     }
 
@@ -180,8 +175,8 @@ namespace trav::io
         TempDir dir;
         writePgm(dir.file("map.pgm"), kTrinaryPixels);
         writeText(dir.file("map.yaml"), mapYaml({{"negate", "1"}}));
-        // occ = shade: 0 -> 0, 255 -> 1, 205 -> 0.804, 89 -> 0.349, 254 -> 0.996, 90 -> 0.353.
-        expectValues(loadMapServerOccupancy(dir.file("map.yaml")), {{0, 100, 100}, {-1, 100, -1}});
+        // occ = shade: 255 -> 1, 0 -> 0, 205 -> 0.804, 89 -> 0.349, 254 -> 0.996, 90 -> 0.353.
+        expectValues(loadMapServerOccupancy(dir.file("map.yaml")), {{100, 0, 100}, {-1, 100, -1}});
     }
 
     TEST(MapServerOccupancy, ScaleAsNav2WithAlphaUnknown)
@@ -248,8 +243,8 @@ namespace trav::io
         MapServerMetadata m;  // thresholds exactly representable, so that occ hits them exactly
         m.occupied_thresh = 0.75;
         m.free_thresh = 0.25;
-        EXPECT_EQ(occupancyFromShade(0.25, true, m), -1);   // occ 0.75 is not > 0.75
-        EXPECT_EQ(occupancyFromShade(0.75, true, m), -1);   // occ 0.25 is not < 0.25
+        EXPECT_EQ(occupancyFromShade(0.25, true, m), -1);  // occ 0.75 is not > 0.75
+        EXPECT_EQ(occupancyFromShade(0.75, true, m), -1);  // occ 0.25 is not < 0.25
         EXPECT_EQ(occupancyFromShade(0.125, true, m), 100);
         EXPECT_EQ(occupancyFromShade(0.875, true, m), 0);
         m.mode = MapMode::Scale;
@@ -258,7 +253,7 @@ namespace trav::io
         EXPECT_EQ(occupancyFromShade(0.5, true, m), 50);    // occ 0.5 -> 50
         EXPECT_EQ(occupancyFromShade(0.5, false, m), -1);   // not opaque
         m.negate = true;
-        EXPECT_EQ(occupancyFromShade(0.25, true, m), 0);    // occ = shade
+        EXPECT_EQ(occupancyFromShade(0.25, true, m), 0);  // occ = shade
         m.mode = MapMode::Raw;
         EXPECT_EQ(occupancyFromShade(100.0 / 255.0, true, m), 100);
         EXPECT_EQ(occupancyFromShade(101.0 / 255.0, true, m), -1);
@@ -284,7 +279,8 @@ namespace trav::io
     TEST(MapServerMap, OccupancyBecomesTraversability)
     {
         TempDir dir;
-        cv::imwrite(dir.file("map.png"), greyAlphaImage({{{128, 255}, {0, 255}, {255, 0}}, {{255, 255}, {180, 255}, {100, 255}}}));
+        cv::imwrite(dir.file("map.png"),
+                    greyAlphaImage({{{128, 255}, {0, 255}, {255, 0}}, {{255, 255}, {180, 255}, {100, 255}}}));
         writeText(dir.file("map.yaml"), mapYaml({{"image", "map.png"}, {"mode", "scale"}, {"free_thresh", "0.25"}}));
         const TraversabilityMap map = loadMapServerMap(dir.file("map.yaml"));
         // Occupancy (top row first): {62, 100, -1}, {0, 11, 89}.
@@ -302,9 +298,9 @@ namespace trav::io
         import.lethal_threshold = 60;
         import.track_unknown = false;
         const TraversabilityMap strict = loadMapServerMap(dir.file("map.yaml"), import);
-        EXPECT_TRUE(strict.lethal({0, 1}));   // 62 >= 60
-        EXPECT_TRUE(strict.lethal({2, 0}));   // 89 >= 60
-        EXPECT_TRUE(strict.observed({2, 1})); // unknown -> free
+        EXPECT_TRUE(strict.lethal({0, 1}));    // 62 >= 60
+        EXPECT_TRUE(strict.lethal({2, 0}));    // 89 >= 60
+        EXPECT_TRUE(strict.observed({2, 1}));  // unknown -> free
         EXPECT_EQ(strict.probability({2, 1}), 1.0F);
 
         import.lethal_threshold = 0;

@@ -38,8 +38,8 @@ namespace trav::io
         EXPECT_EQ(map.probability({1, 1}), 0.0F);
         EXPECT_EQ(map.probability({2, 1}), 0.4F);  // swamp
         EXPECT_FALSE(map.lethal({2, 1}));
-        EXPECT_TRUE(map.lethal({0, 0}));   // tree
-        EXPECT_TRUE(map.lethal({1, 0}));   // water
+        EXPECT_TRUE(map.lethal({0, 0}));           // tree
+        EXPECT_TRUE(map.lethal({1, 0}));           // water
         EXPECT_EQ(map.probability({2, 0}), 1.0F);  // G
         EXPECT_FALSE(map.lethal({2, 0}));
     }
@@ -114,15 +114,15 @@ namespace trav::io
         EXPECT_EQ(berlin.geometry(), GridGeometry(1.0, {0, 0}, 256, 256));
         EXPECT_EQ(berlin.observedCount(), 256U * 256U);
         EXPECT_EQ((berlin.lethalLayer() != 0).count(), 17996);
-        EXPECT_TRUE(berlin.lethal({105, 255}));     // file row 0, column 105: '@'
-        EXPECT_FALSE(berlin.lethal({105, 0}));      // file row 255, column 105: '.'
+        EXPECT_TRUE(berlin.lethal({105, 255}));  // file row 0, column 105: '@'
+        EXPECT_FALSE(berlin.lethal({105, 0}));   // file row 255, column 105: '.'
         EXPECT_EQ(berlin.probability({0, 255}), 1.0F);
 
         const TraversabilityMap den = loadMovingAiMap(sharedMovingAi("den520d.map"));
         EXPECT_EQ(den.geometry(), GridGeometry(1.0, {0, 0}, 256, 257));  // height 257, width 256
-        EXPECT_FALSE(den.lethal({136, 255}));  // file row 1, column 136: '.'
-        EXPECT_TRUE(den.lethal({136, 1}));     // file row 255, column 136: 'T'
-        EXPECT_TRUE(den.lethal({0, 256}));     // file row 0, column 0: '@'
+        EXPECT_FALSE(den.lethal({136, 255}));                            // file row 1, column 136: '.'
+        EXPECT_TRUE(den.lethal({136, 1}));                               // file row 255, column 136: 'T'
+        EXPECT_TRUE(den.lethal({0, 256}));                               // file row 0, column 0: '@'
 
         const TraversabilityMap ost = loadMovingAiMap(sharedMovingAi("ost003d.map"), 0.25, {-10.0, 5.0});
         EXPECT_EQ(ost.geometry(), GridGeometry(0.25, {-10.0, 5.0}, 194, 194));
@@ -134,11 +134,10 @@ namespace trav::io
     TEST(MovingAiScenarios, ParsesLinesAndConvertsCells)
     {
         TempDir dir;
-        writeText(dir.file("s.scen"),
-                  "version 1\n"
-                  "0\tmaps/ost003d.map\t194\t194\t144\t20\t150\t25\t7.24264069\n"
-                  "\n"
-                  "3 ost003d.map 194 194 0 193 193 0 300.5\r\n");
+        writeText(dir.file("s.scen"), "version 1\n"
+                                      "0\tmaps/ost003d.map\t194\t194\t144\t20\t150\t25\t7.24264069\n"
+                                      "\n"
+                                      "3 ost003d.map 194 194 0 193 193 0 300.5\r\n");
         const std::vector<MovingAiScenario> s = loadMovingAiScenarios(dir.file("s.scen"));
         ASSERT_EQ(s.size(), 2U);
         EXPECT_EQ(s[0].bucket, 0);

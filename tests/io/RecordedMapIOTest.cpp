@@ -195,7 +195,8 @@ namespace trav::io
         {
             RecordedFixture f;
             std::filesystem::remove(f.dir.file("rec_probability.png"));
-            expectInputError([&] { loadRecordedMap(f.yaml); }, {"rec_probability.png", "'trav.probability'", "does not exist"});
+            expectInputError([&] { loadRecordedMap(f.yaml); },
+                             {"rec_probability.png", "'trav.probability'", "does not exist"});
         }
         {
             RecordedFixture f;
@@ -217,7 +218,8 @@ namespace trav::io
             cv::Mat lethal(4, 5, CV_8UC1, cv::Scalar(0));
             lethal.at<std::uint8_t>(0, 2) = 7;
             cv::imwrite(f.dir.file("rec_lethal.png"), lethal);
-            expectInputError([&] { loadRecordedMap(f.yaml); }, {"rec_lethal.png", "column 2, row 0", "cell (2, 3)", "is 7"});
+            expectInputError([&] { loadRecordedMap(f.yaml); },
+                             {"rec_lethal.png", "column 2, row 0", "cell (2, 3)", "is 7"});
         }
         {
             RecordedFixture f;

@@ -41,10 +41,10 @@ namespace trav::io
         constexpr std::uint8_t kInscribed = 253;       ///< INSCRIBED_INFLATED_OBSTACLE
         constexpr std::uint8_t kLethal = 254;          ///< LETHAL_OBSTACLE
         constexpr std::uint8_t kUnknown = 255;         ///< NO_INFORMATION
-    }  // namespace nav2_cost
+    }                                                  // namespace nav2_cost
 
     /// \brief A layer of nav2 costs indexed (x, y) like the map layers.
-    using CostLayer = Eigen::Array<std::uint8_t, Eigen::Dynamic, Eigen::Dynamic>;
+    using Nav2CostLayer = Eigen::Array<std::uint8_t, Eigen::Dynamic, Eigen::Dynamic>;
 
     /// \brief Options of the cost export.
     struct CostmapExportOptions
@@ -63,7 +63,7 @@ namespace trav::io
 
     /// \brief The nav2 cost of every cell (see the file comment).
     /// \throws InputError for invalid options.
-    CostLayer costmapValues(const TraversabilityMap &map, const CostmapExportOptions &options = {});
+    Nav2CostLayer costmapValues(const TraversabilityMap &map, const CostmapExportOptions &options = {});
 
     /// \brief Writes costmapValues() as `<yaml stem>.png` next to `yaml_path` plus the map_server YAML
     /// (see the file comment for the format and what nav2 reads back). Both files are written atomically,

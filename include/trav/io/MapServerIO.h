@@ -42,9 +42,11 @@ namespace trav::io
     /// \brief The YAML spelling of a mode: "trinary", "scale" or "raw".
     const char *toString(MapMode mode);
 
-    /// \brief nav2's occupancy values.
+    /// \brief nav2's occupancy value of an unknown cell.
     constexpr std::int8_t kOccupancyUnknown = -1;
+    /// \brief nav2's occupancy value of a free cell.
     constexpr std::int8_t kOccupancyFree = 0;
+    /// \brief nav2's occupancy value of an occupied cell (1..99 lie in between, Scale mode).
     constexpr std::int8_t kOccupancyOccupied = 100;
 
     /// \brief The contents of a map_server YAML file, validated.
@@ -54,15 +56,15 @@ namespace trav::io
     /// (default trinary, case-insensitive). Other keys are ignored.
     struct MapServerMetadata
     {
-        std::string yaml_path;           ///< the YAML file this was read from (for messages)
-        std::string image;               ///< image path; a relative `image` is resolved against the YAML's folder
-        double resolution = 0.05;        ///< edge length of a cell [m], > 0
-        Eigen::Vector2d origin{0, 0};    ///< lower-left corner of the lower-left pixel [m]
-        double origin_yaw = 0.0;         ///< rotation of the map [rad]; always 0 (rotated maps are refused)
-        bool negate = false;             ///< true: white is occupied, black free
-        double occupied_thresh = 0.65;   ///< occ above this is occupied, in [0, 1]
-        double free_thresh = 0.196;      ///< occ below this is free, in [0, 1], < occupied_thresh
-        MapMode mode = MapMode::Trinary; ///< how shades become occupancy values
+        std::string yaml_path;            ///< the YAML file this was read from (for messages)
+        std::string image;                ///< image path; a relative `image` is resolved against the YAML's folder
+        double resolution = 0.05;         ///< edge length of a cell [m], > 0
+        Eigen::Vector2d origin{0, 0};     ///< lower-left corner of the lower-left pixel [m]
+        double origin_yaw = 0.0;          ///< rotation of the map [rad]; always 0 (rotated maps are refused)
+        bool negate = false;              ///< true: white is occupied, black free
+        double occupied_thresh = 0.65;    ///< occ above this is occupied, in [0, 1]
+        double free_thresh = 0.196;       ///< occ below this is free, in [0, 1], < occupied_thresh
+        MapMode mode = MapMode::Trinary;  ///< how shades become occupancy values
     };
 
     /// \brief Reads and validates a map_server YAML file (the image itself is not read).

@@ -50,15 +50,15 @@ namespace trav::io
     /// y from the TOP of the map; startCell() / goalCell() convert them to trav cells (y up).
     struct MovingAiScenario
     {
-        int bucket = 0;                ///< difficulty bucket
-        std::string map;               ///< the map's file name as written in the scenario
-        int map_width = 0;             ///< the map's width [cells]
-        int map_height = 0;            ///< the map's height [cells]
-        int start_column = 0;          ///< start x (column from the left)
-        int start_row = 0;             ///< start y (row from the top)
-        int goal_column = 0;           ///< goal x (column from the left)
-        int goal_row = 0;              ///< goal y (row from the top)
-        double optimal_length = 0.0;   ///< optimal octile path length [cells]; times resolution gives [m]
+        int bucket = 0;               ///< difficulty bucket
+        std::string map;              ///< the map's file name as written in the scenario
+        int map_width = 0;            ///< the map's width [cells]
+        int map_height = 0;           ///< the map's height [cells]
+        int start_column = 0;         ///< start x (column from the left)
+        int start_row = 0;            ///< start y (row from the top)
+        int goal_column = 0;          ///< goal x (column from the left)
+        int goal_row = 0;             ///< goal y (row from the top)
+        double optimal_length = 0.0;  ///< optimal octile path length [cells]; times resolution gives [m]
 
         /// \brief The start as a trav cell: {start_column, map_height - 1 - start_row}.
         CellIndex startCell() const
