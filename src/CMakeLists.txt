@@ -36,4 +36,7 @@ target_include_directories(trav_curves PUBLIC
   $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
 target_link_libraries(trav_curves PUBLIC trav_ompl PRIVATE $<BUILD_INTERFACE:trav_warnings>)
 
+# trav::drive — recorded drives (trav-drive/1): reading, writing, camera model, pose interpolation.
+add_subdirectory(drive)
+
 set(TRAV_EXPORTED_TARGETS ${TRAV_EXPORTED_TARGETS} trav_core trav_io trav_curves PARENT_SCOPE)
