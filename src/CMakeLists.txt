@@ -28,7 +28,7 @@ target_link_libraries(trav_io PUBLIC trav_core PRIVATE opencv_core opencv_imgcod
 
 # trav::curves — the real planar curve between two states of an OMPL SE(2)/Dubins/Reeds-Shepp space.
 # Depends on OMPL only (and core's error type), so planners can use it without the map layer.
-add_library(trav_curves curves/PlanarCurve.cpp)
+add_library(trav_curves curves/PlanarCurve.cpp curves/RobustDubinsStateSpace.cpp)
 add_library(trav::curves ALIAS trav_curves)
 set_target_properties(trav_curves PROPERTIES EXPORT_NAME curves OUTPUT_NAME trav_curves)
 target_include_directories(trav_curves PUBLIC

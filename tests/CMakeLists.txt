@@ -16,7 +16,7 @@ function(trav_add_test name)
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
 endfunction()
 
-foreach(dir core io drive plugin planners demos consumer benchmarks)
+foreach(dir core curves io drive plugin planners demos consumer benchmarks)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${dir}/CMakeLists.txt)
     add_subdirectory(${dir})
   endif()

@@ -1,5 +1,7 @@
 #include "trav/planners/HybridAStar.h"
 
+#include "trav/curves/RobustDubinsStateSpace.h"
+
 #include "LatticeIndex.h"
 #include "MotionPrimitives.h"
 #include "ObstacleHeuristic.h"
@@ -18,8 +20,6 @@
 #include <ompl/util/Exception.h>
 
 #include <algorithm>
-#include <cstdio>
-#include <cstdlib>
 #include <cmath>
 #include <limits>
 #include <string>
@@ -121,11 +121,13 @@ namespace trav::planners
         detail::ObstacleHeuristic obstacle;
         bool grid_from_source = false;
         bool grid_stale = false;
-        std::shared_ptr<ob::DubinsStateSpace> analytic_space;  // SE2 only
-        std::unique_ptr<curves::PlanarCurveModel> analytic_curve;
+        // Analytic connections to try: SE2 -> Dubins of the turning radius; Dubins -> the space's;
+        // Reeds-Shepp -> the space's, and the forward-only Dubins curve when reversing is penalised.
+        std::shared_ptr<ob::DubinsStateSpace> dubins_space;
+        std::vector<std::unique_ptr<curves::PlanarCurveModel>> analytic_curves;
 
         // ---- problem states (kept until clear() or a new problem definition) ----
-        const ob::ProblemDefinition *pdef_seen = nullptr;
+        std::weak_ptr<ob::ProblemDefinition> pdef_seen;  // whose start / goal states these are
         std::vector<ob::State *> starts;
         ob::State *goal_state = nullptr;
 
@@ -139,6 +141,7 @@ namespace trav::planners
         std::vector<int> root_bin;
         bool obstacle_active = false;
         double weight = 1.0;
+        double acceptance = 1.0;
 
         bool have_best = false;
         int best_node = -1;
@@ -148,7 +151,7 @@ namespace trav::planners
         std::vector<ob::State *> tail_states;
         std::vector<ob::State *> tail_view;
 
-        std::size_t expanded = 0; std::size_t dbg_first = 0;
+        std::size_t expanded = 0;
         std::size_t heuristic_cells = 0;
         std::shared_ptr<og::PathGeometric> last_path;
         int last_path_node = -1;
@@ -186,7 +189,7 @@ namespace trav::planners
             tables.clear();
             root_yaw.clear();
             root_bin.clear();
-            have_best = false; dbg_first = 0;
+            have_best = false;
             best_node = -1;
             best_tail.clear();
             expanded = 0;
@@ -219,12 +222,14 @@ namespace trav::planners
         void push(const HeapEntry &entry)
         {
             heap.push_back(entry);
-            std::push_heap(heap.begin(), heap.end(), [this](const HeapEntry &a, const HeapEntry &b) { return after(a, b); });
+            std::push_heap(heap.begin(), heap.end(),
+                           [this](const HeapEntry &a, const HeapEntry &b) { return after(a, b); });
         }
 
         HeapEntry pop()
         {
-            std::pop_heap(heap.begin(), heap.end(), [this](const HeapEntry &a, const HeapEntry &b) { return after(a, b); });
+            std::pop_heap(heap.begin(), heap.end(),
+                          [this](const HeapEntry &a, const HeapEntry &b) { return after(a, b); });
             const HeapEntry e = heap.back();
             heap.pop_back();
             return e;
@@ -281,8 +286,8 @@ namespace trav::planners
                 best_tail.swap(*tail);
             else
                 best_tail.clear();
-            push({cost, -1.0, -1, false});
-            if (dbg_first == 0) dbg_first = expanded;
+            // Popped once it is <= acceptance x every open key: cost <= acceptance x weight x optimum.
+            push({acceptance == 1.0 ? cost : cost / acceptance, -1.0, -1, false});
         }
 
         /// Penalised cost of one piece of a connection, with its driving direction.
@@ -300,27 +305,71 @@ namespace trav::planners
             return c;
         }
 
-        /// Tries to connect node `idx` to the goal state by the analytic curve.
+        /// Tries to connect node `idx` to the goal state by each analytic curve.
         void tryAnalytic(int idx, double non_straight, double reverse_pen, double change_pen)
         {
+            for (const auto &curve_model : analytic_curves)
+                tryAnalytic(idx, *curve_model, non_straight, reverse_pen, change_pen);
+        }
+
+        void tryAnalytic(int idx, const curves::PlanarCurveModel &analytic, double non_straight, double reverse_pen,
+                         double change_pen)
+        {
             const Node n = nodes[static_cast<std::size_t>(idx)];
-            tail_scratch.clear();
-            analytic_curve->sample(n.state, goal_state, step, bin_size, tail_scratch);
-            const std::size_t count = tail_scratch.size();
-            if (count < 2)
+            // The curve is evaluated lazily, every 8th sample first, so that a blocked connection (the
+            // usual case) costs one path computation and a few interpolations.
+            const double rho = analytic.turningRadius();
+            const auto *dubins = analytic.kind() == curves::CurveKind::Dubins
+                                     ? static_cast<const ob::DubinsStateSpace *>(analytic.space().get())
+                                     : nullptr;
+            const auto *rs = analytic.kind() == curves::CurveKind::ReedsShepp
+                                 ? static_cast<const ob::ReedsSheppStateSpace *>(analytic.space().get())
+                                 : nullptr;
+            if (dubins == nullptr && rs == nullptr)
                 return;
+            ob::DubinsStateSpace::DubinsPath dubins_path;
+            ob::ReedsSheppStateSpace::ReedsSheppPath rs_path;
+            double length = 0.0;
+            if (dubins != nullptr)
+            {
+                // OMPL's dubins() can abort on an assert (RobustDubinsStateSpace.h): avoid it when we can.
+                const auto *robust = dynamic_cast<const curves::RobustDubinsStateSpace *>(dubins);
+                dubins_path = robust != nullptr ? robust->shortestPath(n.state, goal_state) : dubins->dubins(n.state, goal_state);
+                length = rho * dubins_path.length();
+            }
+            else
+            {
+                rs_path = rs->reedsShepp(n.state, goal_state);
+                length = rho * rs_path.length();
+            }
+            const std::size_t segments =
+                std::max<std::size_t>(1, static_cast<std::size_t>(std::ceil(length / step - 1e-9)));
+            const std::size_t count = segments + 1;
             while (tail_states.size() < count)
                 tail_states.push_back(si->allocState());
             tail_view.resize(count);
             tail_view[0] = n.state;
-            for (std::size_t i = 1; i + 1 < count; ++i)
-            {
-                setPose(tail_states[i], tail_scratch[i].x, tail_scratch[i].y, tail_scratch[i].yaw);
-                tail_view[i] = tail_states[i];
-                if (!si->isValid(tail_view[i]))
-                    return;
-            }
             tail_view[count - 1] = goal_state;
+            const auto sampleValid = [&](std::size_t i) {
+                bool first = false;
+                const double t = static_cast<double>(i) / static_cast<double>(segments);
+                if (dubins != nullptr)
+                    dubins->interpolate(n.state, goal_state, t, first, dubins_path, tail_states[i]);
+                else
+                    rs->interpolate(n.state, goal_state, t, first, rs_path, tail_states[i]);
+                tail_view[i] = tail_states[i];
+                return si->isValid(tail_states[i]);
+            };
+            constexpr std::size_t kStride = 8;
+            for (std::size_t i = kStride; i < segments; i += kStride)
+                if (!sampleValid(i))
+                    return;
+            for (std::size_t i = 1; i < segments; ++i)
+                if (i % kStride != 0 && !sampleValid(i))
+                    return;
+            tail_scratch.resize(count);
+            for (std::size_t i = 0; i < count; ++i)
+                tail_scratch[i] = curves::PlanarCurveModel::pose(tail_view[i]);
             for (std::size_t i = 1; i < count; ++i)
                 if (!si->checkMotion(tail_view[i - 1], tail_view[i]))
                     return;
@@ -397,8 +446,13 @@ namespace trav::planners
                              &HybridAStar::getDirectionChangePenalty, "0.:1.:100.");
         declareParam<double>("heuristic_weight", this, &HybridAStar::setHeuristicWeight,
                              &HybridAStar::getHeuristicWeight, "1.:0.1:5.");
+        declareParam<double>("acceptance_factor", this, &HybridAStar::setAcceptanceFactor,
+                             &HybridAStar::getAcceptanceFactor, "1.:0.05:3.");
         declareParam<bool>("use_obstacle_heuristic", this, &HybridAStar::setUseObstacleHeuristic,
                            &HybridAStar::getUseObstacleHeuristic, "0,1");
+        declareParam<unsigned int>("obstacle_heuristic_downsample", this,
+                                   &HybridAStar::setObstacleHeuristicDownsample,
+                                   &HybridAStar::getObstacleHeuristicDownsample, "1:1:4");
         declareParam<double>("analytic_expansion_ratio", this, &HybridAStar::setAnalyticExpansionRatio,
                              &HybridAStar::getAnalyticExpansionRatio, "0.5:0.5:20.");
 
@@ -504,6 +558,7 @@ namespace trav::planners
             return;
         }
         reverse_penalty_ = penalty;
+        invalidateSetup();  // decides whether Reeds-Shepp also tries forward-only analytic connections
     }
 
     void HybridAStar::setDirectionChangePenalty(double penalty)
@@ -515,6 +570,7 @@ namespace trav::planners
             return;
         }
         direction_change_penalty_ = penalty;
+        invalidateSetup();
     }
 
     void HybridAStar::setHeuristicWeight(double weight)
@@ -528,9 +584,32 @@ namespace trav::planners
         heuristic_weight_ = weight;
     }
 
+    void HybridAStar::setAcceptanceFactor(double factor)
+    {
+        if (!(factor >= 1.0) || !std::isfinite(factor))
+        {
+            OMPL_ERROR("%s: acceptance_factor must be >= 1, got %g; keeping %g", getName().c_str(), factor,
+                       acceptance_factor_);
+            return;
+        }
+        acceptance_factor_ = factor;
+    }
+
     void HybridAStar::setUseObstacleHeuristic(bool use)
     {
         use_obstacle_heuristic_ = use;
+        invalidateSetup();
+    }
+
+    void HybridAStar::setObstacleHeuristicDownsample(unsigned int factor)
+    {
+        if (factor < 1 || factor > 8)
+        {
+            OMPL_ERROR("%s: obstacle_heuristic_downsample must be in 1..8, got %u; keeping %u", getName().c_str(),
+                       factor, obstacle_heuristic_downsample_);
+            return;
+        }
+        obstacle_heuristic_downsample_ = factor;
         invalidateSetup();
     }
 
@@ -688,20 +767,21 @@ namespace trav::planners
         {
             if (source == nullptr)
                 grid = sampledGrid(*si_, *im.opt, im.xmin, im.ymin, im.nx, im.ny, im.cell);
-            im.obstacle.setGrid(std::move(grid));
+            im.obstacle.setGrid(grid, obstacle_heuristic_downsample_);
         }
         else
             im.obstacle.setGrid({});
 
-        if (im.curve.kind() == curves::CurveKind::Straight)
+        im.analytic_curves.clear();
+        im.dubins_space.reset();
+        if (im.curve.kind() != curves::CurveKind::Straight)
+            im.analytic_curves.push_back(std::make_unique<curves::PlanarCurveModel>(si_->getStateSpace()));
+        if (im.curve.kind() == curves::CurveKind::Straight ||
+            (im.curve.kind() == curves::CurveKind::ReedsShepp &&
+             (reverse_penalty_ > 1.0 || direction_change_penalty_ > 0.0)))
         {
-            im.analytic_space = std::make_shared<ob::DubinsStateSpace>(im.radius);
-            im.analytic_curve = std::make_unique<curves::PlanarCurveModel>(im.analytic_space);
-        }
-        else
-        {
-            im.analytic_space.reset();
-            im.analytic_curve = std::make_unique<curves::PlanarCurveModel>(si_->getStateSpace());
+            im.dubins_space = std::make_shared<curves::RobustDubinsStateSpace>(im.radius);
+            im.analytic_curves.push_back(std::make_unique<curves::PlanarCurveModel>(im.dubins_space));
         }
         im.configured = true;
     }
@@ -711,7 +791,7 @@ namespace trav::planners
         Planner::clear();
         impl_->resetSearch();
         impl_->freeProblemStates();
-        impl_->pdef_seen = nullptr;
+        impl_->pdef_seen.reset();
         impl_->grid_stale = impl_->grid_from_source;
     }
 
@@ -722,20 +802,23 @@ namespace trav::planners
         checkValidity();
         Impl &im = *impl_;
         if (pdef_->getOptimizationObjective() != im.opt || !im.configured)
+        {
+            setup_ = false;  // re-derive silently (Planner::setup() warns when called twice)
             setup();
+        }
         if (!im.configured)
             return ob::PlannerStatus::ABORT;
         if (im.grid_stale)
         {
             if (const auto *source = dynamic_cast<const curves::PlanarCostGridSource *>(im.opt.get()))
-                im.obstacle.setGrid(source->planarCostGrid());
+                im.obstacle.setGrid(source->planarCostGrid(), obstacle_heuristic_downsample_);
             im.grid_stale = false;
         }
 
-        if (im.pdef_seen != pdef_.get())
+        if (im.pdef_seen.lock() != pdef_)
         {
             im.freeProblemStates();
-            im.pdef_seen = pdef_.get();
+            im.pdef_seen = pdef_;
         }
         while (const ob::State *st = pis_.nextStart())
             im.starts.push_back(si_->cloneState(st));
@@ -760,6 +843,7 @@ namespace trav::planners
 
         im.resetSearch();
         im.weight = heuristic_weight_;
+        im.acceptance = acceptance_factor_;
         const double non_straight = non_straight_penalty_;
         const double reverse_pen = reverse_penalty_;
         const double change_pen = direction_change_penalty_;
@@ -873,8 +957,8 @@ namespace trav::planners
                 }
             }
 
-            const detail::PrimitiveDelta *deltas =
-                im.tables[static_cast<std::size_t>(parent.root)].data() + static_cast<std::size_t>(parent.k) * primitive_count;
+            const detail::PrimitiveDelta *deltas = im.tables[static_cast<std::size_t>(parent.root)].data() +
+                                                   static_cast<std::size_t>(parent.k) * primitive_count;
             const double root_yaw = im.root_yaw[static_cast<std::size_t>(parent.root)];
             for (std::size_t p = 0; p < primitive_count; ++p)
             {
@@ -890,7 +974,11 @@ namespace trav::planners
                 if (existing >= 0 && im.nodes[static_cast<std::size_t>(existing)].closed)
                     continue;
                 setPose(scratch, x, y, root_yaw + k * im.bin_size);
-                if (!si_->isValid(scratch) || !si_->checkMotion(parent.state, scratch))
+                // Cheap rejections first: the end state, then the cost, then (only for an improvement) the
+                // motion, whose check (by the space information's motion validator) is the expensive one.
+                // (Deferring the motion check and heuristic until a child is popped was measured slower:
+                // most children are popped, and each then costs two heap operations.)
+                if (!si_->isValid(scratch))
                     continue;
                 double c = im.opt->motionCost(parent.state, scratch).value();
                 if (m.turn)
@@ -901,6 +989,8 @@ namespace trav::planners
                     c = im.opt->combineCosts(ob::Cost(c), ob::Cost(change_pen)).value();
                 const double g = im.opt->combineCosts(ob::Cost(parent.g), ob::Cost(c)).value();
                 if (existing >= 0 && !im.better(g, im.nodes[static_cast<std::size_t>(existing)].g))
+                    continue;
+                if (!si_->checkMotion(parent.state, scratch))
                     continue;
                 bool far = false;
                 const double h = im.heuristic(scratch, x, y, far, ptc);
@@ -932,15 +1022,13 @@ namespace trav::planners
             }
         }
         im.heuristic_cells = im.obstacle_active ? im.obstacle.settledCount() : 0;
-        if (std::getenv("HA_DEBUG")) { bool f; double hobj = im.goal_state ? im.opt->motionCostHeuristic(im.nodes[0].state, im.goal_state).value() : 0; double h2 = im.obstacle_active ? im.obstacle.lowerBound(im.nodes[0].x, im.nodes[0].y, nullptr) : 0; (void)f;
-          fprintf(stderr, "h_start %.2f (obj %.2f, grid %.2f) best %.2f first_at %zu\n", im.nodes[0].h, hobj, h2, im.have_best ? im.best_cost : -1.0, im.dbg_first); }
 
         if (im.have_best)
         {
             auto path = im.buildPath(im.best_node, im.best_tail);
             pdef_->addSolutionPath(path, false, 0.0, getName());
             OMPL_INFORM("%s: %s solution of cost %g after %zu expansions (%zu heuristic cells)", getName().c_str(),
-                        solved ? "optimal" : "first", im.best_cost, im.expanded, im.heuristic_cells);
+                        solved ? "accepted" : "best (search stopped)", im.best_cost, im.expanded, im.heuristic_cells);
             return ob::PlannerStatus::EXACT_SOLUTION;
         }
         auto path = im.buildPath(approx_node, {});

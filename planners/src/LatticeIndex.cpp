@@ -6,13 +6,18 @@ namespace trav::planners::detail
 {
     void LatticeIndex::configure(std::int64_t cell_count)
     {
-        dense_mode_ = cell_count <= kMaxDenseCells;
+        const bool dense = cell_count <= kMaxDenseCells;
+        if (dense && dense_mode_ && static_cast<std::int64_t>(dense_.size()) == cell_count)
+        {
+            clear();  // same lattice: only the touched entries need resetting
+            return;
+        }
+        dense_mode_ = dense;
         touched_.clear();
         table_.clear();
         hashed_count_ = 0;
         if (dense_mode_)
         {
-            // assign() keeps the allocation when the size does not change (setup() after clear()).
             dense_.assign(static_cast<std::size_t>(std::max<std::int64_t>(cell_count, 0)), -1);
         }
         else

@@ -8,50 +8,142 @@ namespace trav::planners::detail
 {
     namespace
     {
+        // A 4-ary min-heap on f: shallower than a binary heap, and its four children share a cache line.
+        template <typename E>
+        void siftUp(std::vector<E> &heap, std::size_t i)
+        {
+            const E e = heap[i];
+            while (i > 0)
+            {
+                const std::size_t parent = (i - 1) / 4;
+                if (!(e.f < heap[parent].f))
+                    break;
+                heap[i] = heap[parent];
+                i = parent;
+            }
+            heap[i] = e;
+        }
+
+        template <typename E>
+        void siftDown(std::vector<E> &heap, std::size_t i)
+        {
+            const std::size_t n = heap.size();
+            const E e = heap[i];
+            while (true)
+            {
+                const std::size_t first = 4 * i + 1;
+                if (first >= n)
+                    break;
+                std::size_t best = first;
+                const std::size_t last = std::min(first + 4, n);
+                for (std::size_t c = first + 1; c < last; ++c)
+                    if (heap[c].f < heap[best].f)
+                        best = c;
+                if (!(heap[best].f < e.f))
+                    break;
+                heap[i] = heap[best];
+                i = best;
+            }
+            heap[i] = e;
+        }
+
+        template <typename E>
+        void pushHeap(std::vector<E> &heap, const E &e)
+        {
+            heap.push_back(e);
+            siftUp(heap, heap.size() - 1);
+        }
+
+        template <typename E>
+        E popHeap(std::vector<E> &heap)
+        {
+            const E top = heap.front();
+            heap.front() = heap.back();
+            heap.pop_back();
+            if (!heap.empty())
+                siftDown(heap, 0);
+            return top;
+        }
+
+        template <typename E>
+        void makeHeap(std::vector<E> &heap)
+        {
+            for (std::size_t i = heap.size() / 4 + 1; i-- > 0;)
+                if (i < heap.size())
+                    siftDown(heap, i);
+        }
+
+        constexpr float kInfF = std::numeric_limits<float>::infinity();
         constexpr double kInf = std::numeric_limits<double>::infinity();
-        // 1 / max over directions of (octile length / Euclidean length) = cos(pi / 8).
-        const double kOctileScale = std::cos(M_PI / 8.0);
         constexpr double kSqrt2 = 1.41421356237309504880;
     }  // namespace
 
-    void ObstacleHeuristic::setGrid(curves::PlanarCostGrid grid)
+    void ObstacleHeuristic::setGrid(const curves::PlanarCostGrid &grid, unsigned downsample)
     {
         active_ = false;
         heap_.clear();
-        if (grid.empty() || !(grid.resolution > 0.0) ||
-            grid.min_state_cost.size() != static_cast<std::size_t>(grid.size_x) * static_cast<std::size_t>(grid.size_y))
+        const std::size_t expected = static_cast<std::size_t>(std::max(grid.size_x, 0)) *
+                                     static_cast<std::size_t>(std::max(grid.size_y, 0));
+        const int f = static_cast<int>(std::max(1U, downsample));
+        const int coarse_x = grid.size_x > 0 ? (grid.size_x + f - 1) / f : 0;
+        const int coarse_y = grid.size_y > 0 ? (grid.size_y + f - 1) / f : 0;
+        if (grid.empty() || !(grid.resolution > 0.0) || grid.min_state_cost.size() != expected || coarse_x > 32000 ||
+            coarse_y > 32000)
         {
             size_x_ = size_y_ = 0;
             cost_.clear();
+            g_.clear();
+            closed_.clear();
             return;
         }
-        size_x_ = grid.size_x;
-        size_y_ = grid.size_y;
-        resolution_ = grid.resolution;
+        size_x_ = coarse_x;
+        size_y_ = coarse_y;
+        stride_ = size_x_ + 2;
+        resolution_ = grid.resolution * f;
         origin_x_ = grid.origin_x;
         origin_y_ = grid.origin_y;
-        straight_ = kOctileScale * resolution_;
-        diagonal_ = kOctileScale * kSqrt2 * resolution_;
-        cost_.resize(grid.min_state_cost.size());
-        min_cost_ = kInf;
-        all_zero_ = true;
-        for (std::size_t i = 0; i < cost_.size(); ++i)
-        {
-            const double c = grid.min_state_cost[i];
-            cost_[i] = (std::isnan(c) || c < 0.0) ? 0.0 : c;
-            if (std::isfinite(cost_[i]))
+        // 1 / max over directions of (octile length / Euclidean length) = cos(pi / 8).
+        const double scale = std::cos(M_PI / 8.0);
+        straight_ = static_cast<float>(scale * resolution_);
+        diagonal_ = static_cast<float>(scale * kSqrt2 * resolution_);
+        const int offsets[8] = {1, -1, stride_, -stride_, stride_ + 1, stride_ - 1, -stride_ + 1, -stride_ - 1};
+        std::copy(offsets, offsets + 8, offsets_);
+
+        const std::size_t padded = static_cast<std::size_t>(stride_) * static_cast<std::size_t>(size_y_ + 2);
+        cost_.assign(padded, kInfF);
+        cx_.assign(padded, 0);
+        cy_.assign(padded, 0);
+        for (int y = 0; y < size_y_; ++y)
+            for (int x = 0; x < size_x_; ++x)
             {
-                min_cost_ = std::min(min_cost_, cost_[i]);
-                if (cost_[i] > 0.0)
-                    all_zero_ = false;
+                const auto i = static_cast<std::size_t>((y + 1) * stride_ + x + 1);
+                cx_[i] = static_cast<std::int16_t>(x);
+                cy_[i] = static_cast<std::int16_t>(y);
             }
-            else
-                all_zero_ = false;
-        }
-        if (!std::isfinite(min_cost_))
-            min_cost_ = 0.0;
-        g_.assign(cost_.size(), kInf);
-        closed_.assign(cost_.size(), 0);
+        for (int y = 0; y < grid.size_y; ++y)
+            for (int x = 0; x < grid.size_x; ++x)
+            {
+                float c = grid.min_state_cost[static_cast<std::size_t>(y) * static_cast<std::size_t>(grid.size_x) +
+                                              static_cast<std::size_t>(x)];
+                if (std::isnan(c) || c < 0.0F)
+                    c = 0.0F;
+                float &coarse = cost_[static_cast<std::size_t>((y / f + 1) * stride_ + x / f + 1)];
+                coarse = std::min(coarse, c);
+            }
+        float min_cost = kInfF;
+        all_zero_ = true;  // no positive cost and nothing blocked inside: the bound would be 0 everywhere
+        for (int y = 0; y < size_y_; ++y)
+            for (int x = 0; x < size_x_; ++x)
+            {
+                const float c = cost_[static_cast<std::size_t>((y + 1) * stride_ + x + 1)];
+                if (c != 0.0F)
+                    all_zero_ = false;
+                if (std::isfinite(c))
+                    min_cost = std::min(min_cost, c);
+            }
+        min_cost_ = std::isfinite(min_cost) ? min_cost : 0.0F;
+        g_.assign(padded, kInfF);
+        closed_.assign(padded, 0);
     }
 
     int ObstacleHeuristic::cellOf(double x, double y) const
@@ -60,7 +152,7 @@ namespace trav::planners::detail
         const double fy = std::floor((y - origin_y_) / resolution_);
         if (!(fx >= 0.0 && fy >= 0.0 && fx < size_x_ && fy < size_y_))
             return -1;
-        return static_cast<int>(fy) * size_x_ + static_cast<int>(fx);
+        return (static_cast<int>(fy) + 1) * stride_ + static_cast<int>(fx) + 1;
     }
 
     bool ObstacleHeuristic::reset(double goal_x, double goal_y, double toward_x, double toward_y)
@@ -70,7 +162,7 @@ namespace trav::planners::detail
         settled_ = 0;
         if (empty())
             return false;
-        std::fill(g_.begin(), g_.end(), kInf);
+        std::fill(g_.begin(), g_.end(), kInfF);
         std::fill(closed_.begin(), closed_.end(), 0);
         goal_cell_ = cellOf(goal_x, goal_y);
         if (goal_cell_ < 0 || !std::isfinite(cost_[static_cast<std::size_t>(goal_cell_)]))
@@ -78,77 +170,70 @@ namespace trav::planners::detail
         int toward = cellOf(toward_x, toward_y);
         if (toward < 0)
             toward = goal_cell_;
-        target_x_ = toward % size_x_;
-        target_y_ = toward / size_x_;
-        g_[static_cast<std::size_t>(goal_cell_)] = 0.0;
-        heap_.push_back({aim(goal_cell_), 0.0, goal_cell_});
+        target_x_ = cx_[static_cast<std::size_t>(toward)];
+        target_y_ = cy_[static_cast<std::size_t>(toward)];
+        g_[static_cast<std::size_t>(goal_cell_)] = 0.0F;
+        heap_.push_back({aim(goal_cell_), goal_cell_});
         active_ = true;
         return true;
     }
 
-    double ObstacleHeuristic::aim(int cell) const
+    float ObstacleHeuristic::aim(int cell) const
     {
-        const int dx = std::abs(cell % size_x_ - target_x_);
-        const int dy = std::abs(cell / size_x_ - target_y_);
+        const int dx = std::abs(cx_[static_cast<std::size_t>(cell)] - target_x_);
+        const int dy = std::abs(cy_[static_cast<std::size_t>(cell)] - target_y_);
         const int lo = std::min(dx, dy);
         const int hi = std::max(dx, dy);
-        return min_cost_ * (straight_ * (hi - lo) + diagonal_ * lo);
+        return min_cost_ * (straight_ * static_cast<float>(hi - lo) + diagonal_ * static_cast<float>(lo));
     }
 
     void ObstacleHeuristic::retarget(int cell)
     {
-        target_x_ = cell % size_x_;
-        target_y_ = cell / size_x_;
-        for (Entry &e : heap_)
-            e.f = e.g + aim(e.cell);
-        std::make_heap(heap_.begin(), heap_.end(), EntryWorse{});
+        target_x_ = cx_[static_cast<std::size_t>(cell)];
+        target_y_ = cy_[static_cast<std::size_t>(cell)];
+        // Drop entries of settled cells and rebuild with the new aim.
+        std::size_t kept = 0;
+        for (const Entry &e : heap_)
+            if (closed_[static_cast<std::size_t>(e.cell)] == 0)
+                heap_[kept++] = {g_[static_cast<std::size_t>(e.cell)] + aim(e.cell), e.cell};
+        heap_.resize(kept);
+        makeHeap(heap_);
     }
 
     bool ObstacleHeuristic::expandUntilSettled(int target, const ompl::base::PlannerTerminationCondition *ptc)
     {
-        const int offsets_x[8] = {1, -1, 0, 0, 1, 1, -1, -1};
-        const int offsets_y[8] = {0, 0, 1, -1, 1, -1, 1, -1};
         std::size_t pops = 0;
+        float *const g = g_.data();
+        const float *const cost = cost_.data();
+        std::uint8_t *const closed = closed_.data();
         while (!heap_.empty())
         {
-            if (ptc != nullptr && (++pops & 1023U) == 0 && (*ptc)())
+            if (ptc != nullptr && (++pops & 4095U) == 0 && (*ptc)())
                 return false;
-            std::pop_heap(heap_.begin(), heap_.end(), EntryWorse{});
-            const Entry e = heap_.back();
-            heap_.pop_back();
-            const auto ci = static_cast<std::size_t>(e.cell);
-            if (closed_[ci] != 0 || e.g > g_[ci])
+            const int cell = popHeap(heap_).cell;
+            if (closed[cell] != 0)
                 continue;
-            closed_[ci] = 1;
+            closed[cell] = 1;
             ++settled_;
-            const int cx = e.cell % size_x_;
-            const int cy = e.cell / size_x_;
-            const double c_here = cost_[ci];
+            const float g_here = g[cell];
+            const float c_here = cost[cell];
             for (int k = 0; k < 8; ++k)
             {
-                const int nx = cx + offsets_x[k];
-                const int ny = cy + offsets_y[k];
-                if (nx < 0 || ny < 0 || nx >= size_x_ || ny >= size_y_)
+                const int n = cell + offsets_[k];
+                const float c_there = cost[n];
+                if (closed[n] != 0 || !(c_there < kInfF))
                     continue;
-                const int n = ny * size_x_ + nx;
-                const auto ni = static_cast<std::size_t>(n);
-                if (closed_[ni] != 0)
-                    continue;
-                const double c_there = cost_[ni];
-                if (!std::isfinite(c_there))
-                    continue;
-                const double g = e.g + (k < 4 ? straight_ : diagonal_) * std::min(c_here, c_there);
-                if (g < g_[ni])
+                const float candidate = g_here + (k < 4 ? straight_ : diagonal_) * std::min(c_here, c_there);
+                if (candidate < g[n])
                 {
-                    g_[ni] = g;
-                    heap_.push_back({g + aim(n), g, n});
-                    std::push_heap(heap_.begin(), heap_.end(), EntryWorse{});
+                    g[n] = candidate;
+                    pushHeap(heap_, Entry{candidate + aim(n), n});
                 }
             }
-            if (e.cell == target)
+            if (cell == target)
                 return true;
         }
-        return closed_[static_cast<std::size_t>(target)] != 0;
+        return closed[target] != 0;
     }
 
     double ObstacleHeuristic::lowerBound(double x, double y, const ompl::base::PlannerTerminationCondition *ptc)
@@ -165,13 +250,14 @@ namespace trav::planners::detail
         {
             if (heap_.empty())
                 return kInf;  // the goal's component is fully settled and does not contain the cell
-            if (cell % size_x_ != target_x_ || cell / size_x_ != target_y_)
+            if (cx_[ci] != target_x_ || cy_[ci] != target_y_)
                 retarget(cell);
             if (!expandUntilSettled(cell, ptc))
                 return (ptc != nullptr && (*ptc)()) ? 0.0 : kInf;
         }
+        // float accumulation: take off a relative 1e-5 so rounding never lifts the bound.
         const double slack =
-            (resolution_ / kSqrt2) * (cost_[ci] + cost_[static_cast<std::size_t>(goal_cell_)]);
-        return std::max(0.0, g_[ci] - slack);
+            (resolution_ / kSqrt2) * (static_cast<double>(cost_[ci]) + cost_[static_cast<std::size_t>(goal_cell_)]);
+        return std::max(0.0, static_cast<double>(g_[ci]) * (1.0 - 1e-5) - slack);
     }
 }  // namespace trav::planners::detail

@@ -31,11 +31,19 @@ namespace trav::planners::detail
     class ObstacleHeuristic
     {
     public:
-        /// \brief Takes the grid (costs < 0 or NaN are read as 0, +inf as blocked).
-        void setGrid(curves::PlanarCostGrid grid);
+        /// \brief Takes the grid (costs < 0 or NaN are read as 0, +inf as blocked), merged into blocks of
+        /// `downsample` x `downsample` cells that cost the minimum of their cells (blocked only when all are):
+        /// a coarser grid of lower bounds is still a grid of lower bounds, with 1 / downsample^2 the cells to
+        /// settle (nav2 downsamples its obstacle heuristic by 2 for the same reason).
+        void setGrid(const curves::PlanarCostGrid &grid, unsigned downsample = 1);
         bool empty() const
         {
             return size_x_ <= 0 || size_y_ <= 0;
+        }
+        /// \brief The working cell [m] (the grid's resolution times the downsampling).
+        double resolution() const
+        {
+            return resolution_;
         }
         /// \brief True when every cell costs 0 (the heuristic would be 0 everywhere).
         bool allZero() const
@@ -57,41 +65,40 @@ namespace trav::planners::detail
         }
 
     private:
+        // Entries carry their f (g + aim) only: the first time a cell is popped its g_ is final, and
+        // retarget() recomputes f from g_. The working grid has a one-cell blocked border, so neighbour
+        // loops need no bounds checks.
         struct Entry
         {
-            double f;
-            double g;
-            int cell;
-        };
-        struct EntryWorse
-        {
-            bool operator()(const Entry &a, const Entry &b) const
-            {
-                return a.f > b.f || (a.f == b.f && a.g < b.g);
-            }
+            float f;
+            int cell;  // index into the padded grid
         };
 
-        int cellOf(double x, double y) const;
-        double aim(int cell) const;
+        int cellOf(double x, double y) const;  // padded index, or -1 outside the grid
+        float aim(int cell) const;
         void retarget(int cell);
         bool expandUntilSettled(int cell, const ompl::base::PlannerTerminationCondition *ptc);
 
-        int size_x_ = 0;
+        int size_x_ = 0;  // cells of the source grid
         int size_y_ = 0;
+        int stride_ = 0;  // size_x_ + 2
         double resolution_ = 0.0;
         double origin_x_ = 0.0;
         double origin_y_ = 0.0;
-        std::vector<double> cost_;   // per cell [cost/m], +inf blocked
-        double min_cost_ = 0.0;      // smallest finite cell cost
+        std::vector<float> cost_;  // padded, [cost/m], +inf blocked (and the border)
+        std::vector<std::int16_t> cx_;  // padded cell -> column / row (for the aim)
+        std::vector<std::int16_t> cy_;
+        float min_cost_ = 0.0F;  // smallest finite cell cost
         bool all_zero_ = true;
-        double straight_ = 0.0;      // cos(pi/8) * r
-        double diagonal_ = 0.0;      // cos(pi/8) * sqrt(2) r
+        float straight_ = 0.0F;  // cos(pi/8) * r
+        float diagonal_ = 0.0F;  // cos(pi/8) * sqrt(2) r
+        int offsets_[8] = {};
 
         bool active_ = false;
         int goal_cell_ = -1;
         int target_x_ = 0;
         int target_y_ = 0;
-        std::vector<double> g_;
+        std::vector<float> g_;
         std::vector<std::uint8_t> closed_;
         std::vector<Entry> heap_;
         std::size_t settled_ = 0;

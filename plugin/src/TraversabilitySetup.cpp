@@ -1,6 +1,7 @@
 #include "trav/plugin/TraversabilitySetup.h"
 
 #include "trav/core/Error.h"
+#include "trav/curves/RobustDubinsStateSpace.h"
 
 #include <ompl/base/spaces/DubinsStateSpace.h>
 #include <ompl/base/spaces/ReedsSheppStateSpace.h>
@@ -47,7 +48,7 @@ namespace trav::plugin
         switch (options.space)
         {
             case SpaceType::Dubins:
-                space = std::make_shared<ob::DubinsStateSpace>(options.turning_radius);
+                space = std::make_shared<curves::RobustDubinsStateSpace>(options.turning_radius);
                 break;
             case SpaceType::ReedsShepp:
                 space = std::make_shared<ob::ReedsSheppStateSpace>(options.turning_radius);

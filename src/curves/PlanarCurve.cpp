@@ -1,6 +1,7 @@
 #include "trav/curves/PlanarCurve.h"
 
 #include "trav/core/Error.h"
+#include "trav/curves/RobustDubinsStateSpace.h"
 
 #include <ompl/base/spaces/DubinsStateSpace.h>
 #include <ompl/base/spaces/ReedsSheppStateSpace.h>
@@ -16,7 +17,7 @@ namespace trav::curves
     double wrapAngle(double angle)
     {
         angle = std::remainder(angle, 2.0 * M_PI);
-        return angle <= -M_PI ? angle + 2.0 * M_PI : angle;
+        return angle >= M_PI ? angle - 2.0 * M_PI : angle;  // OMPL's SO(2) range is [-pi, pi)
     }
 
     namespace
@@ -43,7 +44,13 @@ namespace trav::curves
     {
         if (!space_)
             throw InputError("PlanarCurveModel: no state space given");
-        if (const auto *dubins = dynamic_cast<const ob::DubinsStateSpace *>(space_.get()))
+        if (const auto *robust = dynamic_cast<const RobustDubinsStateSpace *>(space_.get()))
+        {
+            kind_ = CurveKind::Dubins;
+            robust_dubins_ = robust;
+            turning_radius_ = robust->turningRadius();
+        }
+        else if (const auto *dubins = dynamic_cast<const ob::DubinsStateSpace *>(space_.get()))
         {
             kind_ = CurveKind::Dubins;
             turning_radius_ = recoverTurningRadius(*dubins, [dubins](const ob::State *a, const ob::State *b) {
@@ -75,6 +82,8 @@ namespace trav::curves
         switch (kind_)
         {
             case CurveKind::Dubins:
+                if (robust_dubins_ != nullptr)
+                    return robust_dubins_->distance(from, to);
                 return turning_radius_ *
                        static_cast<const ob::DubinsStateSpace *>(space_.get())->dubins(from, to).length();
             case CurveKind::ReedsShepp:

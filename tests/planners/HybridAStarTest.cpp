@@ -13,6 +13,7 @@
 
 #include <algorithm>
 #include <chrono>
+#include <iostream>
 #include <cmath>
 #include <map>
 #include <random>
@@ -64,6 +65,8 @@ namespace trav::planners::test
             auto planner = std::make_shared<HybridAStar>(w.si);
             if (cell > 0.0)
                 planner->setCellSize(cell);
+            if (w.se2)
+                planner->setTurningRadius(w.radius);
             return planner;
         }
 
@@ -73,6 +76,7 @@ namespace trav::planners::test
             planner.setReversePenalty(1.0);
             planner.setDirectionChangePenalty(0.0);
             planner.setHeuristicWeight(1.0);
+            planner.setAcceptanceFactor(1.0);
         }
 
         bool samePath(const og::PathGeometric &a, const og::PathGeometric &b)
@@ -100,7 +104,8 @@ namespace trav::planners::test
             {
                 const double x = pos(rng);
                 const double y = pos(rng);
-                if (std::hypot(x - 3.0, y - 3.0) < 3.0 || std::hypot(x - 27.0, y - 27.0) < 3.0)
+                const auto near = [x, y](double cx, double cy) { return std::hypot(x + 0.5 - cx, y + 0.5 - cy) < 3.5; };
+                if (near(3.0, 3.0) || near(27.0, 27.0) || near(27.0, 3.0) || near(3.0, 27.0))
                     continue;
                 map->block(x, y, x + 1.0, y + 1.0);
             }
@@ -181,11 +186,12 @@ namespace trav::planners::test
             EXPECT_GE(r.cost, 0.99 * detour);
             EXPECT_LE(r.cost, 1.04 * detour) << "expanded " << r.expanded;
 
-            // The default penalties keep the cost within a few per cent as well.
+            // The defaults (weight 1.5, acceptance 1.2, turn penalty 1.05) stay close to it as well.
             auto defaults = makePlanner(w);
             const Result d = run(w, defaults, makeProblem(w, 4.0, 12.0, 0.0, 36.0, 12.0, 0.0), 10.0);
             ASSERT_EQ(d.status, ob::PlannerStatus::EXACT_SOLUTION);
-            EXPECT_LE(d.cost, 1.06 * detour);
+            EXPECT_LT(d.cost, 0.2 * straight);
+            EXPECT_LE(d.cost, 1.12 * detour);
         }
     }
 
@@ -382,13 +388,78 @@ namespace trav::planners::test
         const World w = makeWorld(Space::Dubins, map, 2.0);
         auto pdef = makeProblem(w, 5.0, 5.0, 0.0, 20.0, 20.0, 0.0);
         pdef->setGoal(std::make_shared<DiscGoal>(w.si));
-        auto planner = makePlanner(w);
-        planner->setHeuristicWeight(1.5);
+        auto planner = makePlanner(w, 0.5);  // no goal state, no heuristic: keep the lattice small
+        planner->setHeadingBins(36);
         planner->setProblemDefinition(pdef);
         ASSERT_EQ(planner->solve(10.0), ob::PlannerStatus::EXACT_SOLUTION);
         auto path = std::static_pointer_cast<og::PathGeometric>(pdef->getSolutionPath());
         const curves::Pose2D end = curves::PlanarCurveModel::pose(path->getStates().back());
         EXPECT_LT(std::hypot(end.x - 20.0, end.y - 20.0), 1.0);
+    }
+
+    TEST(HybridAStar, PerformanceOn300x300Map)
+    {
+        // 60 m x 60 m at 0.2 m (300 x 300 cells), smooth costs 1..3 /m, 40 square obstacles; 40 m queries,
+        // Dubins R = 5 m, 72 headings, default parameters. The target is a median of 10 ms on the 2-core
+        // development machine; the bound here is loose for shared CI machines.
+        auto map = std::make_shared<GridMap>(60.0, 60.0, 0.2);
+        std::mt19937 rng(5);
+        std::uniform_real_distribution<double> pos(0.0, 60.0);
+        std::uniform_real_distribution<double> amplitude(-1.0, 1.0);
+        std::uniform_real_distribution<double> scale(3.0, 10.0);
+        std::vector<double> field(map->cost.size(), 0.0);
+        for (int b = 0; b < 60; ++b)
+        {
+            const double cx = pos(rng), cy = pos(rng), s = scale(rng), a = amplitude(rng);
+            for (int iy = 0; iy < map->size_y; ++iy)
+                for (int ix = 0; ix < map->size_x; ++ix)
+                {
+                    const double dx = (ix + 0.5) * 0.2 - cx, dy = (iy + 0.5) * 0.2 - cy;
+                    field[static_cast<std::size_t>(iy * map->size_x + ix)] +=
+                        a * std::exp(-(dx * dx + dy * dy) / (2 * s * s));
+                }
+        }
+        const auto [lo, hi] = std::minmax_element(field.begin(), field.end());
+        for (std::size_t i = 0; i < field.size(); ++i)
+            map->cost[i] = static_cast<float>(1.0 + 2.0 * (field[i] - *lo) / (*hi - *lo));
+        for (int b = 0; b < 40; ++b)
+        {
+            const double cx = pos(rng), cy = pos(rng), r = 0.3 + 1.2 * (rng() % 100) / 100.0;
+            map->block(cx - r, cy - r, cx + r, cy + r);
+        }
+        const World w = makeWorld(Space::Dubins, map, 5.0);
+        auto planner = makePlanner(w);
+        std::uniform_real_distribution<double> coord(2.0, 58.0);
+        std::uniform_real_distribution<double> yaw(-3.1, 3.1);
+        std::vector<double> times;
+        int solved = 0;
+        std::mt19937 queries(4);
+        while (times.size() < 15)
+        {
+            const double x0 = coord(queries), y0 = coord(queries);
+            double x1 = 0.0, y1 = 0.0;
+            do
+            {
+                x1 = coord(queries);
+                y1 = coord(queries);
+            } while (std::abs(std::hypot(x1 - x0, y1 - y0) - 40.0) > 1.0);
+            const double a0 = yaw(queries), a1 = yaw(queries);
+            auto pdef = makeProblem(w, x0, y0, a0, x1, y1, a1);
+            if (!w.si->isValid(pdef->getStartState(0)) ||
+                !w.si->isValid(pdef->getGoal()->as<ob::GoalState>()->getState()))
+                continue;
+            planner->clear();
+            const Result r = run(w, planner, pdef, 1.0);
+            times.push_back(r.seconds);
+            solved += r.status == ob::PlannerStatus::EXACT_SOLUTION ? 1 : 0;
+        }
+        std::sort(times.begin(), times.end());
+        const double median_ms = 1e3 * times[times.size() / 2];
+        RecordProperty("median_ms", std::to_string(median_ms));
+        std::cout << "[ perf     ] median " << median_ms << " ms over " << times.size() << " queries, " << solved
+                  << " solved" << std::endl;
+        EXPECT_GE(solved, 10);
+        EXPECT_LT(median_ms, 100.0);
     }
 
     TEST(HybridAStar, EveryParameterIsSettableByName)
@@ -400,7 +471,8 @@ namespace trav::planners::test
             {"cell_size", "0.25"},           {"heading_bins", "36"},         {"turning_radius", "3.5"},
             {"curvature_count", "2"},        {"step_length", "0.5"},         {"non_straight_penalty", "1.2"},
             {"reverse_penalty", "3"},        {"direction_change_penalty", "2"}, {"heuristic_weight", "1.5"},
-            {"use_obstacle_heuristic", "0"}, {"analytic_expansion_ratio", "2"}};
+            {"use_obstacle_heuristic", "0"}, {"analytic_expansion_ratio", "2"}, {"acceptance_factor", "1.1"},
+            {"obstacle_heuristic_downsample", "3"}};
         std::vector<std::string> names;
         planner.params().getParamNames(names);
         EXPECT_EQ(names.size(), values.size());
@@ -422,6 +494,8 @@ namespace trav::planners::test
                                                                            {"turning_radius", "0"},
                                                                            {"cell_size", "-1"},
                                                                            {"curvature_count", "0"},
+                                                                           {"acceptance_factor", "0.99"},
+                                                                           {"obstacle_heuristic_downsample", "0"},
                                                                            {"analytic_expansion_ratio", "0"}})
         {
             planner.params().setParam(name, bad);

@@ -55,7 +55,8 @@ namespace trav::planners::test
         h.setGrid(uniformGrid(300, 0.2, 1.0F));
         ASSERT_TRUE(h.reset(10.0, 30.0, 20.0, 30.0));
         const double v = h.lowerBound(20.0, 30.0, nullptr);
-        EXPECT_GT(v, 9.0);
+        EXPECT_GT(v, std::cos(M_PI / 8) * 10.0 - 0.3);  // 10 m at 1/m, scaled, less the end cells
+        EXPECT_LE(v, 10.0);
         EXPECT_LT(h.settledCount(), 300U * 300U / 20U);
     }
 

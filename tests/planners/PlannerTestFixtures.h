@@ -195,12 +195,16 @@ namespace trav::planners::test
         ob::StateSpacePtr space;
         ob::SpaceInformationPtr si;
         std::shared_ptr<GridCostObjective> objective;
+        double radius = 0.0;  ///< turning radius [m] the world was made for
+        bool se2 = false;     ///< a plain SE2StateSpace (planners then need the radius set)
     };
 
     inline World makeWorld(Space kind, std::shared_ptr<GridMap> map, double radius = 2.0)
     {
         World w;
         w.map = std::move(map);
+        w.radius = radius;
+        w.se2 = kind == Space::SE2;
         switch (kind)
         {
             case Space::Dubins:

@@ -13,6 +13,8 @@
 
 namespace trav::curves
 {
+    class RobustDubinsStateSpace;
+
     /// \brief Which curve connects two states.
     enum class CurveKind
     {
@@ -34,7 +36,8 @@ namespace trav::curves
     {
     public:
         /// \brief Recognises the space (SE2, Dubins, Reeds-Shepp, also when wrapped by a derived class)
-        /// and reads the turning radius of the curved ones.
+        /// and reads the turning radius of the curved ones. Prefer RobustDubinsStateSpace to OMPL's
+        /// DubinsStateSpace: OMPL's can abort on an assertion (RobustDubinsStateSpace.h).
         /// \throws trav::InputError when the space is not an SE(2) space.
         explicit PlanarCurveModel(ompl::base::StateSpacePtr space);
 
@@ -67,10 +70,11 @@ namespace trav::curves
 
     private:
         ompl::base::StateSpacePtr space_;
+        const RobustDubinsStateSpace *robust_dubins_ = nullptr;  ///< set for trav's robust Dubins space
         CurveKind kind_ = CurveKind::Straight;
         double turning_radius_ = 0.0;
     };
 
-    /// \brief Wraps an angle to (-pi, pi] [rad].
+    /// \brief Wraps an angle to [-pi, pi) [rad], OMPL's SO(2) range.
     double wrapAngle(double angle);
 }  // namespace trav::curves
