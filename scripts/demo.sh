@@ -8,6 +8,6 @@ cmake -S . -B build/release -G Ninja -DCMAKE_BUILD_TYPE=Release >build/release.c
   { cat build/release.configure.log; exit 1; }
 cmake --build build/release -j "$(nproc)" --target trav
 build/release/demos/trav plan --map maps/offroad_300.yaml \
-  --start "${TRAV_DEMO_START:-4,6,0}" --goal "${TRAV_DEMO_GOAL:-56,52,1.57}" \
+  --start "${TRAV_DEMO_START:-3,40,0}" --goal "${TRAV_DEMO_GOAL:-55,33,0}" \
   --planner hybrid_astar --space reeds_shepp --turning-radius 5 --time 5 --out out/demo "$@"
 echo "demo: open out/demo/plan.png"
