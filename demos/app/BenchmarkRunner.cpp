@@ -162,8 +162,9 @@ namespace trav::app
                         run.time_to_within_s = time;
                         break;
                     }
-                // Planners without progress data (Hybrid-A*, FMT*): their final answer counts at its time.
-                if (run.time_to_within_s < 0.0 && run.cost <= target && run.cost_progress.empty())
+                // Planners without (finite) progress data, like Hybrid-A* and FMT*: the final answer
+                // counts at the time it was returned.
+                if (run.time_to_within_s < 0.0 && run.cost <= target)
                     run.time_to_within_s = run.time_s;
             }
             return runs;
@@ -181,7 +182,8 @@ namespace trav::app
             return csv.str();
         }
 
-        std::string summaryMarkdown(const BenchmarkSpec &spec, const std::vector<BenchmarkRun> &runs)
+        std::string summaryMarkdown(const BenchmarkSpec &spec, const std::vector<BenchmarkRun> &runs,
+                                    const std::vector<std::vector<BenchmarkQuery>> &queries)
         {
             // Best cost per (map, query), to express every cost as a ratio to it.
             std::map<std::pair<std::string, std::size_t>, double> best;
@@ -235,6 +237,16 @@ namespace trav::app
                    << median(times) << " | " << std::setprecision(3) << median(ratios) << " | " << within << "/" << count
                    << " | " << std::setprecision(3) << median(within_times) << " |\n";
             }
+            md << "\n## Queries (start -> goal: x, y [m], yaw [rad])\n\n| map | query | start | goal |\n| --- | --- | --- | --- |\n";
+            md << std::setprecision(3);
+            for (std::size_t m = 0; m < queries.size(); ++m)
+                for (std::size_t q = 0; q < queries[m].size(); ++q)
+                {
+                    const auto &a = queries[m][q].start;
+                    const auto &b = queries[m][q].goal;
+                    md << "| " << mapStem(spec.maps[m]) << " | " << q << " | " << a.x << "," << a.y << "," << a.yaw << " | "
+                       << b.x << "," << b.y << "," << b.yaw << " |\n";
+                }
             md << "\nPer-run data: `runs.csv`; OMPL logs: `*.log` (ompl_benchmark_statistics.py, Planner Arena).\n";
             return md.str();
         }
@@ -342,7 +354,7 @@ namespace trav::app
             }
         progress.finish();
         io::writeTextFileAtomically(spec.out + "/runs.csv", runsCsv(runs));
-        io::writeTextFileAtomically(spec.out + "/summary.md", summaryMarkdown(spec, runs));
+        io::writeTextFileAtomically(spec.out + "/summary.md", summaryMarkdown(spec, runs, queries));
         return runs;
     }
 }  // namespace trav::app
