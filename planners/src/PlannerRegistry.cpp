@@ -65,7 +65,7 @@ namespace trav::planners
             auto planner = std::make_shared<og::BITstar>(si);
             planner->setSamplesPerBatch(200);
             planner->setPruning(true);
-            planner->setUseKNearest(false);  // the r-disc BIT*, which keeps its name
+            planner->setUseKNearest(true);
             return ob::PlannerPtr(planner);
         });
         add("prmstar", [](const ob::SpaceInformationPtr &si, const PlannerHints &) {

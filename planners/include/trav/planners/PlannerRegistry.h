@@ -32,7 +32,7 @@ namespace trav::planners
     /// | hybrid_astar | trav::planners::HybridAStar | cell_size, turning_radius (SE2 only) from the hints |
     /// | rrtstar | ompl::geometric::RRTstar | range = hints.range or 3 m, goal bias 0.05, delayed collision checks, k-nearest |
     /// | informed_rrtstar | ompl::geometric::InformedRRTstar | as rrtstar |
-    /// | bitstar | ompl::geometric::BITstar | r-disc, 200 samples per batch, pruning |
+    /// | bitstar | ompl::geometric::BITstar | k-nearest (the r-disc variant found no path on SE(2) maps in 10 s), 200 samples per batch, pruning |
     /// | prmstar | ompl::geometric::PRMstar | OMPL defaults |
     /// | fmtstar | ompl::geometric::FMT | 2000 samples, cost-to-go heuristics, extended FMT*, cached collision checks |
     /// | lbtrrt | ompl::geometric::LBTRRT | range as rrtstar, goal bias 0.05, approximation factor 0.4 |
