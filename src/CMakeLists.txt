@@ -39,4 +39,10 @@ target_link_libraries(trav_curves PUBLIC trav_ompl PRIVATE $<BUILD_INTERFACE:tra
 # trav::drive — recorded drives (trav-drive/1): reading, writing, camera model, pose interpolation.
 add_subdirectory(drive)
 
+# trav::sim — synthetic off-road worlds and sensors that write trav-drive/1 drives (issue 3, in progress:
+# built only on request until its CI cost is measured).
+if(TRAV_BUILD_SIMULATOR)
+  add_subdirectory(sim)
+endif()
+
 set(TRAV_EXPORTED_TARGETS ${TRAV_EXPORTED_TARGETS} trav_core trav_io trav_curves PARENT_SCOPE)

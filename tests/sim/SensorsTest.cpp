@@ -1,0 +1,196 @@
+#include "SimTestSupport.h"
+
+#include "trav/sim/Sensors.h"
+
+#include <cmath>
+
+namespace trav::sim::test
+{
+    namespace
+    {
+        constexpr double kPi = 3.14159265358979323846;
+
+        World flatWorld(std::vector<WorldObject> objects = {})
+        {
+            FlatWorldSpec spec;
+            spec.objects = std::move(objects);
+            return makeFlatWorld(spec);
+        }
+
+        LidarOptions smallLidar()
+        {
+            LidarOptions options;
+            options.beams = 16;
+            options.columns = 360;
+            return options;
+        }
+
+        /// A LiDAR 1.8 m above flat ground at the origin, level.
+        Eigen::Isometry3d lidarPose()
+        {
+            return Eigen::Isometry3d(Eigen::Translation3d(0.0, 0.0, 1.8));
+        }
+    }  // namespace
+
+    TEST(Lidar, RangesMatchTheGeometryOfFlatGround)
+    {
+        LidarOptions options = smallLidar();
+        options.range_noise_sigma = 0.0;
+        options.dropout_probability = 0.0;
+        const SimulatedSweep sweep = simulateSweep(flatWorld(), lidarPose(), options, 1);
+        ASSERT_EQ(sweep.xyz.size(), static_cast<std::size_t>(16 * 360));
+        for (int beam = 0; beam < options.beams; ++beam)
+        {
+            const double elevation = (-25.0 + 40.0 * beam / 15.0) * kPi / 180.0;
+            const double expected = elevation < 0.0 ? 1.8 / std::sin(-elevation) : 0.0;
+            for (int column = 0; column < options.columns; column += 17)
+            {
+                const Eigen::Vector3f &p = sweep.xyz[static_cast<std::size_t>(beam * options.columns + column)];
+                if (elevation >= 0.0 || expected > options.max_range)
+                {
+                    EXPECT_FALSE(p.allFinite()) << beam;
+                    continue;
+                }
+                ASSERT_TRUE(p.allFinite()) << beam << " " << column;
+                EXPECT_NEAR(p.norm(), expected, 1e-3) << beam;
+                EXPECT_NEAR(p.z(), -1.8, 1e-3);
+                EXPECT_NEAR(std::atan2(p.y(), p.x()), std::remainder(2.0 * kPi * column / 360.0, 2.0 * kPi), 1e-5);
+                const float intensity = sweep.intensity[static_cast<std::size_t>(beam * options.columns + column)];
+                EXPECT_GT(intensity, 0.0f);
+                EXPECT_LE(intensity, lidarReflectivity(SurfaceClass::Asphalt) * 1.2);
+            }
+        }
+    }
+
+    TEST(Lidar, HasRangeNoiseAndAFewPercentDropouts)
+    {
+        const LidarOptions options = smallLidar();
+        const SimulatedSweep sweep = simulateSweep(flatWorld(), lidarPose(), options, 2);
+        int ground_rays = 0;
+        int lost = 0;
+        double sum_squares = 0.0;
+        for (int beam = 0; beam < 8; ++beam)  // the beams below -6 deg all reach the ground within 60 m
+        {
+            const double elevation = (-25.0 + 40.0 * beam / 15.0) * kPi / 180.0;
+            for (int column = 0; column < options.columns; ++column)
+            {
+                const Eigen::Vector3f &p = sweep.xyz[static_cast<std::size_t>(beam * options.columns + column)];
+                ++ground_rays;
+                if (!p.allFinite())
+                {
+                    ++lost;
+                    continue;
+                }
+                const double error = p.norm() - 1.8 / std::sin(-elevation);
+                sum_squares += error * error;
+            }
+        }
+        const double dropout = static_cast<double>(lost) / ground_rays;
+        EXPECT_GT(dropout, 0.005);
+        EXPECT_LT(dropout, 0.04);
+        EXPECT_NEAR(std::sqrt(sum_squares / (ground_rays - lost)), options.range_noise_sigma, 0.004);
+        const drive::PointCloud finite = sweep.finitePoints();
+        const drive::PointCloud all = sweep.allPoints();
+        EXPECT_EQ(all.size(), sweep.xyz.size());
+        EXPECT_EQ(finite.size() + finite.skipped_non_finite, sweep.xyz.size());
+        EXPECT_TRUE(finite.validate().empty());
+    }
+
+    TEST(Lidar, PointsAreInTheLidarFrameOfAnyPose)
+    {
+        Eigen::Isometry3d T_world_lidar = Eigen::Isometry3d::Identity();
+        T_world_lidar.linear() =
+            (Eigen::AngleAxisd(1.0, Eigen::Vector3d::UnitZ()) * Eigen::AngleAxisd(0.08, Eigen::Vector3d::UnitY()) *
+             Eigen::AngleAxisd(-0.05, Eigen::Vector3d::UnitX()))
+                .toRotationMatrix();
+        T_world_lidar.translation() = Eigen::Vector3d(12.0, -4.0, 1.9);
+        const SimulatedSweep sweep = simulateSweep(flatWorld(), T_world_lidar, smallLidar(), 3);
+        int finite = 0;
+        for (const Eigen::Vector3f &p : sweep.xyz)
+        {
+            if (!p.allFinite())
+                continue;
+            ++finite;
+            EXPECT_NEAR((T_world_lidar * p.cast<double>()).z(), 0.0, 0.1);  // on the ground, 2 cm noise
+        }
+        EXPECT_GT(finite, 16 * 360 / 3);
+    }
+
+    TEST(Lidar, BadOptionsAreNamed)
+    {
+        LidarOptions options;
+        options.beams = 0;
+        EXPECT_NE(options.validate().find("beams"), std::string::npos);
+        options = LidarOptions{};
+        options.max_range = 0.1;
+        EXPECT_NE(options.validate().find("max_range"), std::string::npos);
+        options = LidarOptions{};
+        options.dropout_probability = 1.0;
+        EXPECT_NE(options.validate().find("dropout_probability"), std::string::npos);
+        EXPECT_THROW(simulateSweep(flatWorld(), lidarPose(), options, 1), InputError);
+        EXPECT_TRUE(LidarOptions{}.validate().empty());
+    }
+
+    TEST(Camera, AKnownObjectAppearsWhereCameraModelProjectsIt)
+    {
+        CameraOptions camera;
+        camera.width = 320;
+        camera.height = 200;
+        camera.fx = 200.0;
+        camera.fy = 200.0;
+        camera.render_scale = 1.0;
+        camera.noise_sigma = 0.0;
+        const LidarOptions lidar;
+        const drive::CameraModel model = cameraModel(camera, lidar);
+        const Eigen::Isometry3d T_world_vehicle(Eigen::Translation3d(-20.0, 3.0, 0.0));
+        const Eigen::Isometry3d T_world_lidar = T_world_vehicle * lidar.T_vehicle_lidar;
+        const Eigen::Isometry3d T_world_camera = T_world_vehicle * camera.T_vehicle_camera;
+        WorldObject object;
+        object.shape = ObjectShape::Box;
+        object.surface = SurfaceClass::Building;
+        object.centre = T_world_vehicle * Eigen::Vector3d(16.0, 1.0, 4.0);  // ahead, a little left, in the sky
+        object.half_extents = {0.5, 1.0, 1.0};
+        const cv::Mat empty = renderCamera(flatWorld(), T_world_camera, camera, 3);
+        const cv::Mat with = renderCamera(flatWorld({object}), T_world_camera, camera, 3);
+        ASSERT_EQ(with.type(), CV_8UC3);
+        ASSERT_EQ(with.cols, 320);
+        ASSERT_EQ(with.rows, 200);
+        const auto difference = [&](const Eigen::Vector2d &uv) {
+            const cv::Point pixel(static_cast<int>(std::lround(uv.x())), static_cast<int>(std::lround(uv.y())));
+            return cv::norm(cv::Vec3d(with.at<cv::Vec3b>(pixel)) - cv::Vec3d(empty.at<cv::Vec3b>(pixel)));
+        };
+        const auto project = [&](const Eigen::Vector3d &p_vehicle) {
+            const auto uv = model.project(T_world_lidar.inverse(Eigen::Isometry) * (T_world_vehicle * p_vehicle));
+            EXPECT_TRUE(uv);
+            return uv.value_or(Eigen::Vector2d::Zero());
+        };
+        // the front face spans y in [0, 2], z in [3, 5] at x = 15.5 (vehicle frame)
+        for (const auto &[y, z] : {std::pair{1.0, 4.0}, std::pair{0.2, 3.2}, std::pair{1.8, 4.8}, std::pair{0.2, 4.8}})
+            EXPECT_GT(difference(project({15.5, y, z})), 40.0) << y << " " << z;
+        for (const auto &[y, z] : {std::pair{1.0, 5.3}, std::pair{-0.3, 4.0}, std::pair{2.3, 4.0}, std::pair{1.0, 6.5}})
+            EXPECT_LT(difference(project({15.5, y, z})), 3.0) << y << " " << z;
+    }
+
+    TEST(Camera, ModelMatchesTheMount)
+    {
+        const CameraOptions camera;
+        const LidarOptions lidar;
+        const drive::CameraModel model = cameraModel(camera, lidar);
+        EXPECT_EQ(model.name, "front");
+        EXPECT_EQ(model.folder, "camera_front");
+        EXPECT_TRUE(model.validate().empty()) << model.validate();
+        EXPECT_NEAR(model.K(0, 2), 319.5, 1e-12);
+        // a point straight ahead of the camera, 10 m along its optical axis, projects to the principal point
+        const Eigen::Vector3d ahead_vehicle = camera.T_vehicle_camera * Eigen::Vector3d(0.0, 0.0, 10.0);
+        const auto uv = model.project(lidar.T_vehicle_lidar.inverse(Eigen::Isometry) * ahead_vehicle);
+        ASSERT_TRUE(uv);
+        EXPECT_NEAR(uv->x(), 319.5, 1e-9);
+        EXPECT_NEAR(uv->y(), 199.5, 1e-9);
+        CameraOptions bad;
+        bad.render_scale = 0.0;
+        EXPECT_NE(bad.validate().find("render_scale"), std::string::npos);
+        bad = CameraOptions{};
+        bad.name = "front camera";
+        EXPECT_NE(bad.validate().find("name"), std::string::npos);
+    }
+}  // namespace trav::sim::test
