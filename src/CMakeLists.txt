@@ -39,10 +39,12 @@ target_link_libraries(trav_curves PUBLIC trav_ompl PRIVATE $<BUILD_INTERFACE:tra
 # trav::drive — recorded drives (trav-drive/1): reading, writing, camera model, pose interpolation.
 add_subdirectory(drive)
 
-# trav::sim — synthetic off-road worlds and sensors that write trav-drive/1 drives (issue 3, in progress:
-# built only on request until its CI cost is measured).
-if(TRAV_BUILD_SIMULATOR)
+# Issue 3, in progress, built only on request until their CI cost is measured:
+# trav::sim — synthetic off-road worlds and sensors that write trav-drive/1 drives;
+# trav::bev — the environmental BEV: colouring sweeps from the cameras, fusing them with odometry, rasterising.
+if(TRAV_BUILD_PERCEPTION)
   add_subdirectory(sim)
+  add_subdirectory(bev)
 endif()
 
 set(TRAV_EXPORTED_TARGETS ${TRAV_EXPORTED_TARGETS} trav_core trav_io trav_curves PARENT_SCOPE)

@@ -54,8 +54,12 @@ namespace trav::app
         // The best run is within 5 % of the best cost by definition.
         const double best = std::min(runs[0].cost, runs[1].cost);
         for (const BenchmarkRun &run : runs)
+        {
             if (run.cost == best)
+            {
                 EXPECT_GE(run.time_to_within_s, 0.0) << run.planner;
+            }
+        }
 
         std::ifstream log(spec.out + "/rock_q0.log");
         std::stringstream text;

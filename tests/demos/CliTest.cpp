@@ -120,7 +120,9 @@ namespace trav
             double x = 0, y = 0, yaw = 0;
             ASSERT_EQ(std::sscanf(line.c_str(), "%lf,%lf,%lf", &x, &y, &yaw), 3) << line;
             if (rows++ > 0)
+            {
                 ASSERT_LE(std::hypot(x - px, y - py), 0.1 + 1e-6) << "states more than half a cell apart";
+            }
             px = x;
             py = y;
             highest = std::max(highest, y);
