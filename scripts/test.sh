@@ -34,6 +34,6 @@ if [ "$QUICK" -eq 0 ]; then
     -DTRAV_BUILD_BENCHMARKS=OFF -DTRAV_INSTALL_TEST=OFF
   export TSAN_OPTIONS=halt_on_error=1:second_deadlock_stack=1
   build_and_test tsan "Concurrent|Thread|CostLayer" -DCMAKE_BUILD_TYPE=RelWithDebInfo -DTRAV_TSAN=ON \
-    -DTRAV_BUILD_BENCHMARKS=OFF -DTRAV_BUILD_DEMOS=OFF -DTRAV_INSTALL_TEST=OFF
+    -DTRAV_BUILD_BENCHMARKS=OFF -DTRAV_BUILD_DEMOS=OFF -DTRAV_INSTALL_TEST=OFF "-DTRAV_TEST_DIRS=core;curves;plugin;planners"
 fi
 echo "=== trav tests: all passed ==="

@@ -16,7 +16,10 @@ function(trav_add_test name)
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
 endfunction()
 
-set(TRAV_TEST_DIRS core curves io drive plugin planners demos consumer benchmarks)
+# The ThreadSanitizer job builds only the folders with threaded tests: PCL's OpenNI2 dependency trips TSan
+# when it is merely loaded.
+set(TRAV_TEST_DIRS "core;curves;io;drive;plugin;planners;demos;consumer;benchmarks" CACHE STRING
+  "Test folders to build")
 if(TRAV_BUILD_PERCEPTION)
   list(APPEND TRAV_TEST_DIRS sim bev)
 endif()

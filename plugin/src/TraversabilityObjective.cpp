@@ -31,14 +31,17 @@ namespace trav::plugin
     ob::Cost TraversabilityObjective::motionCost(const ob::State *s1, const ob::State *s2) const
     {
         const PlanningMap &map = context_->map();
-        const double length = curve_model_.length(s1, s2);
+        std::vector<curves::Pose2D> poses;
+        double length = 0.0;
+        if (curve_model_.kind() == curves::CurveKind::Straight)
+        {
+            poses = {curves::PlanarCurveModel::pose(s1), curves::PlanarCurveModel::pose(s2)};  // exact in one piece
+            length = std::hypot(poses[1].x - poses[0].x, poses[1].y - poses[0].y);
+        }
+        else
+            length = curve_model_.sample(s1, s2, map.integrationStep(), 0.0, poses);
         if (!(length > 0.0))
             return identityCost();
-        std::vector<curves::Pose2D> poses;
-        if (curve_model_.kind() == curves::CurveKind::Straight)
-            poses = {curves::PlanarCurveModel::pose(s1), curves::PlanarCurveModel::pose(s2)};  // exact in one piece
-        else
-            curve_model_.sample(s1, s2, map.integrationStep(), 0.0, poses);
         return ob::Cost(map.polylineCost(poses, length));
     }
 

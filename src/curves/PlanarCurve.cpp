@@ -99,10 +99,29 @@ namespace trav::curves
         }
     }
 
-    void PlanarCurveModel::sample(const ob::State *from, const ob::State *to, double max_step,
-                                  double max_yaw_step, std::vector<Pose2D> &out) const
+    double PlanarCurveModel::sample(const ob::State *from, const ob::State *to, double max_step,
+                                    double max_yaw_step, std::vector<Pose2D> &out) const
     {
-        const double curve_length = length(from, to);
+        // Solve the curve once: its length sets the sample count, and the same path is then interpolated.
+        ob::DubinsStateSpace::DubinsPath dubins_path;
+        ob::ReedsSheppStateSpace::ReedsSheppPath rs_path;
+        bool first_time = true;
+        double curve_length = 0.0;
+        if (kind_ == CurveKind::ReedsShepp)
+        {
+            rs_path = static_cast<const ob::ReedsSheppStateSpace *>(space_.get())->reedsShepp(from, to);
+            curve_length = turning_radius_ * rs_path.length();
+            first_time = false;
+        }
+        else if (kind_ == CurveKind::Dubins && robust_dubins_ != nullptr)
+        {
+            dubins_path = robust_dubins_->shortestPath(from, to);
+            curve_length = turning_radius_ * dubins_path.length();
+            first_time = false;
+        }
+        else
+            curve_length = length(from, to);
+
         const double yaw_change = std::abs(wrapAngle(pose(to).yaw - pose(from).yaw));
         // Curves turn at most 1/rho per metre, so the arc-length bound also bounds their heading steps;
         // an SE2 rotation in place needs the explicit heading bound.
@@ -113,42 +132,20 @@ namespace trav::curves
 
         out.reserve(out.size() + static_cast<std::size_t>(segments) + 1);
         out.push_back(pose(from));
-        if (kind_ == CurveKind::Straight)
+        ob::State *work = space_->allocState();
+        for (int i = 1; i < segments; ++i)
         {
-            ob::State *work = space_->allocState();
-            for (int i = 1; i < segments; ++i)
-            {
-                space_->interpolate(from, to, static_cast<double>(i) / segments, work);
-                out.push_back(pose(work));
-            }
-            space_->freeState(work);
-        }
-        else
-        {
-            ob::State *work = space_->allocState();
-            bool first_time = true;
+            const double t = static_cast<double>(i) / segments;
             if (kind_ == CurveKind::Dubins)
-            {
-                const auto *dubins = static_cast<const ob::DubinsStateSpace *>(space_.get());
-                ob::DubinsStateSpace::DubinsPath path;
-                for (int i = 1; i < segments; ++i)
-                {
-                    dubins->interpolate(from, to, static_cast<double>(i) / segments, first_time, path, work);
-                    out.push_back(pose(work));
-                }
-            }
+                static_cast<const ob::DubinsStateSpace *>(space_.get())->interpolate(from, to, t, first_time, dubins_path, work);
+            else if (kind_ == CurveKind::ReedsShepp)
+                static_cast<const ob::ReedsSheppStateSpace *>(space_.get())->interpolate(from, to, t, first_time, rs_path, work);
             else
-            {
-                const auto *rs = static_cast<const ob::ReedsSheppStateSpace *>(space_.get());
-                ob::ReedsSheppStateSpace::ReedsSheppPath path;
-                for (int i = 1; i < segments; ++i)
-                {
-                    rs->interpolate(from, to, static_cast<double>(i) / segments, first_time, path, work);
-                    out.push_back(pose(work));
-                }
-            }
-            space_->freeState(work);
+                space_->interpolate(from, to, t, work);
+            out.push_back(pose(work));
         }
+        space_->freeState(work);
         out.push_back(pose(to));
+        return curve_length;
     }
 }  // namespace trav::curves

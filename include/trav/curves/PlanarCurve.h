@@ -61,8 +61,9 @@ namespace trav::curves
 
         /// \brief Appends poses along the curve from `from` to `to` to `out`, both ends included, spaced
         /// evenly by arc length at most `max_step` [m] apart, and with heading steps of at most
-        /// `max_yaw_step` [rad] (so that an in-place rotation is sampled too).
-        void sample(const ompl::base::State *from, const ompl::base::State *to, double max_step,
+        /// `max_yaw_step` [rad] (so that an in-place rotation is sampled too). Solves the curve once.
+        /// \return the curve's length [m], as length() gives it.
+        double sample(const ompl::base::State *from, const ompl::base::State *to, double max_step,
                     double max_yaw_step, std::vector<Pose2D> &out) const;
 
         /// \brief The pose of an SE(2) state of this space.
