@@ -41,10 +41,12 @@ add_subdirectory(drive)
 
 # Issue 3, in progress, built only on request until their CI cost is measured:
 # trav::sim — synthetic off-road worlds and sensors that write trav-drive/1 drives;
-# trav::bev — the environmental BEV: colouring sweeps from the cameras, fusing them with odometry, rasterising.
+# trav::bev — the environmental BEV: colouring sweeps from the cameras, fusing them with odometry, rasterising;
+# trav::labels — self-supervised labels: wheel tracks (eq. 4) and a conservative LiDAR + OctoMap obstacle detector.
 if(TRAV_BUILD_PERCEPTION)
   add_subdirectory(sim)
   add_subdirectory(bev)
+  add_subdirectory(labels)
 endif()
 
 set(TRAV_EXPORTED_TARGETS ${TRAV_EXPORTED_TARGETS} trav_core trav_io trav_curves PARENT_SCOPE)

@@ -21,7 +21,7 @@ endfunction()
 set(TRAV_TEST_DIRS "core;curves;io;drive;plugin;planners;demos;consumer;benchmarks" CACHE STRING
   "Test folders to build")
 if(TRAV_BUILD_PERCEPTION)
-  list(APPEND TRAV_TEST_DIRS sim bev)
+  list(APPEND TRAV_TEST_DIRS sim bev labels)
 endif()
 foreach(dir ${TRAV_TEST_DIRS})
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${dir}/CMakeLists.txt)

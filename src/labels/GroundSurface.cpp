@@ -1,0 +1,328 @@
+#include "trav/labels/GroundSurface.h"
+
+#include "trav/core/Error.h"
+
+#include <Eigen/Dense>
+
+#include <algorithm>
+#include <cmath>
+#include <random>
+
+namespace trav::labels
+{
+    namespace
+    {
+        constexpr double kPi = 3.14159265358979323846;
+
+        /// z = a x + b y + c.
+        struct PlaneFit
+        {
+            double a = 0.0, b = 0.0, c = 0.0;
+            double heightAt(const Eigen::Vector3d &p) const
+            {
+                return a * p.x() + b * p.y() + c;
+            }
+            double slope() const
+            {
+                return std::hypot(a, b);
+            }
+        };
+
+        std::optional<PlaneFit> planeThrough(const Eigen::Vector3d &p, const Eigen::Vector3d &q, const Eigen::Vector3d &r)
+        {
+            Eigen::Matrix3d A;
+            A << p.x(), p.y(), 1.0, q.x(), q.y(), 1.0, r.x(), r.y(), 1.0;
+            const double area = std::abs((q - p).head<2>().x() * (r - p).head<2>().y() -
+                                         (q - p).head<2>().y() * (r - p).head<2>().x());
+            if (area < 1e-4)  // (nearly) collinear in the plane: no unique plane
+                return std::nullopt;
+            const Eigen::Vector3d abc = A.partialPivLu().solve(Eigen::Vector3d(p.z(), q.z(), r.z()));
+            return PlaneFit{abc.x(), abc.y(), abc.z()};
+        }
+
+        std::optional<PlaneFit> leastSquaresPlane(const std::vector<Eigen::Vector3d> &points)
+        {
+            if (points.size() < 3)
+                return std::nullopt;
+            Eigen::Vector3d mean = Eigen::Vector3d::Zero();
+            for (const Eigen::Vector3d &p : points)
+                mean += p;
+            mean /= static_cast<double>(points.size());
+            Eigen::Matrix2d normal = Eigen::Matrix2d::Zero();
+            Eigen::Vector2d rhs = Eigen::Vector2d::Zero();
+            for (const Eigen::Vector3d &p : points)
+            {
+                const Eigen::Vector2d d = (p - mean).head<2>();
+                normal += d * d.transpose();
+                rhs += d * (p.z() - mean.z());
+            }
+            if (normal.determinant() < 1e-8 * std::max(1.0, normal.trace() * normal.trace()))
+                return std::nullopt;
+            const Eigen::Vector2d ab = normal.ldlt().solve(rhs);
+            return PlaneFit{ab.x(), ab.y(), mean.z() - ab.x() * mean.x() - ab.y() * mean.y()};
+        }
+
+        struct PlaneScore
+        {
+            double score = 0.0;
+            std::size_t inliers = 0;
+        };
+
+        PlaneScore scorePlane(const PlaneFit &plane, const std::vector<Eigen::Vector3d> &samples,
+                              const GroundOptions &options)
+        {
+            PlaneScore score;
+            std::size_t below = 0;
+            for (const Eigen::Vector3d &sample : samples)
+            {
+                const double residual = sample.z() - plane.heightAt(sample);
+                if (std::abs(residual) <= options.inlier_distance)
+                    ++score.inliers;
+                else if (residual < 0.0)
+                    ++below;
+            }
+            score.score = static_cast<double>(score.inliers) - options.below_weight * static_cast<double>(below);
+            return score;
+        }
+
+        std::size_t countBelow(const PlaneFit &plane, const std::vector<Eigen::Vector3d> &samples, double distance)
+        {
+            return static_cast<std::size_t>(std::count_if(samples.begin(), samples.end(), [&](const Eigen::Vector3d &p) {
+                return p.z() - plane.heightAt(p) < -distance;
+            }));
+        }
+
+        std::vector<Eigen::Vector3d> inliersOf(const PlaneFit &plane, const std::vector<Eigen::Vector3d> &samples,
+                                               double distance)
+        {
+            std::vector<Eigen::Vector3d> inliers;
+            for (const Eigen::Vector3d &sample : samples)
+                if (std::abs(sample.z() - plane.heightAt(sample)) <= distance)
+                    inliers.push_back(sample);
+            return inliers;
+        }
+
+        std::optional<PlaneFit> bestRansacPlane(const std::vector<Eigen::Vector3d> &samples, const GroundOptions &options,
+                                                std::mt19937 &random)
+        {
+            const double max_slope = std::tan(options.max_slope_deg * kPi / 180.0);
+            std::uniform_int_distribution<std::size_t> pick(0, samples.size() - 1);
+            std::optional<PlaneFit> best;
+            double best_score = -1e300;
+            for (int iteration = 0; iteration < options.ransac_iterations; ++iteration)
+            {
+                const std::size_t i = pick(random), j = pick(random), k = pick(random);
+                if (i == j || j == k || i == k)
+                    continue;
+                const std::optional<PlaneFit> plane = planeThrough(samples[i], samples[j], samples[k]);
+                if (!plane || plane->slope() > max_slope)
+                    continue;
+                const PlaneScore score = scorePlane(*plane, samples, options);
+                if (score.score > best_score)
+                {
+                    best_score = score.score;
+                    best = plane;
+                }
+            }
+            return best;
+        }
+    }  // namespace
+
+    /// Builds a GroundSurface: bins the points, then fits one plane per occupied ground cell.
+    class GroundSurfaceBuilder
+    {
+    public:
+        explicit GroundSurfaceBuilder(const GroundOptions &options) : options_(options)
+        {
+            surface_.cell_size_ = options.cell_size;
+            surface_.half_extent_ = options.half_extent;
+            surface_.cells_per_side_ = static_cast<int>(std::ceil(2.0 * options.half_extent / options.cell_size));
+            const std::size_t cells = static_cast<std::size_t>(surface_.cells_per_side_) * surface_.cells_per_side_;
+            lowest_.resize(cells);
+            surface_.planes_.resize(cells);
+        }
+
+        GroundSurface build(const std::vector<Eigen::Vector3f> &points)
+        {
+            for (const Eigen::Vector3f &p : points)
+                addPoint(p);
+            collectSamples();
+            for (std::size_t cell = 0; cell < lowest_.size(); ++cell)
+                if (has_sample_[cell])
+                    surface_.planes_[cell] = fitCell(cell);
+            return std::move(surface_);
+        }
+
+    private:
+        void addPoint(const Eigen::Vector3f &point)
+        {
+            if (!point.allFinite())
+                return;
+            const std::optional<std::size_t> cell = surface_.cellIndex(point.x(), point.y());
+            if (!cell)
+                return;
+            std::vector<Eigen::Vector3d> &low = lowest_[*cell];
+            const Eigen::Vector3d p = point.cast<double>();
+            const std::size_t keep = static_cast<std::size_t>(options_.low_rank) + 1;
+            if (low.size() == keep && p.z() >= low.back().z())
+                return;
+            const auto at = std::upper_bound(low.begin(), low.end(), p,
+                                             [](const Eigen::Vector3d &a, const Eigen::Vector3d &b) { return a.z() < b.z(); });
+            low.insert(at, p);
+            if (low.size() > keep)
+                low.pop_back();
+        }
+
+        /// A cell's sample: its low_rank-th lowest point (its highest one when it has fewer).
+        void collectSamples()
+        {
+            samples_.resize(lowest_.size());
+            has_sample_.assign(lowest_.size(), false);
+            for (std::size_t cell = 0; cell < lowest_.size(); ++cell)
+            {
+                if (lowest_[cell].empty())
+                    continue;
+                samples_[cell] = lowest_[cell].back();
+                has_sample_[cell] = true;
+            }
+        }
+
+        std::vector<Eigen::Vector3d> patchSamples(std::size_t cell, double radius) const
+        {
+            const int side = surface_.cells_per_side_;
+            const int cx = static_cast<int>(cell % side), cy = static_cast<int>(cell / side);
+            const int reach = static_cast<int>(std::ceil(radius / options_.cell_size));
+            const double reach_squared = std::pow(radius / options_.cell_size, 2);
+            std::vector<Eigen::Vector3d> patch;
+            for (int dy = -reach; dy <= reach; ++dy)
+                for (int dx = -reach; dx <= reach; ++dx)
+                {
+                    const int x = cx + dx, y = cy + dy;
+                    if (x < 0 || y < 0 || x >= side || y >= side || dx * dx + dy * dy > reach_squared)
+                        continue;
+                    const std::size_t other = static_cast<std::size_t>(y) * side + x;
+                    if (has_sample_[other])
+                        patch.push_back(samples_[other]);
+                }
+            return patch;
+        }
+
+        /// The ground plane of a cell from the patch of `radius`, then (if that fails) of fallback_radius.
+        GroundSurface::Plane fitCell(std::size_t cell) const
+        {
+            std::optional<PlaneFit> plane = fitPatch(cell, options_.fit_radius);
+            if (!plane && options_.fallback_radius > options_.fit_radius)
+                plane = fitPatch(cell, options_.fallback_radius);
+            if (!plane)
+                return {};
+            return GroundSurface::Plane{plane->a, plane->b, plane->c, true};
+        }
+
+        /// RANSAC, then least squares on the inliers; std::nullopt when the patch is too small, the plane too
+        /// steep, its inliers too few, or too many samples lie below it (then it is not the ground).
+        std::optional<PlaneFit> fitPatch(std::size_t cell, double radius) const
+        {
+            const std::vector<Eigen::Vector3d> patch = patchSamples(cell, radius);
+            if (static_cast<int>(patch.size()) < options_.min_patch_cells)
+                return std::nullopt;
+            std::mt19937 random(options_.seed ^ static_cast<unsigned>(cell * 2654435761u));
+            const std::optional<PlaneFit> candidate = bestRansacPlane(patch, options_, random);
+            if (!candidate)
+                return std::nullopt;
+            const std::optional<PlaneFit> refined =
+                leastSquaresPlane(inliersOf(*candidate, patch, options_.inlier_distance));
+            if (!refined)
+                return std::nullopt;
+            const double max_slope = std::tan(options_.max_slope_deg * kPi / 180.0);
+            const double samples = static_cast<double>(patch.size());
+            const std::size_t inliers = inliersOf(*refined, patch, options_.inlier_distance).size();
+            const std::size_t below = countBelow(*refined, patch, options_.inlier_distance);
+            if (refined->slope() > max_slope || static_cast<double>(inliers) < std::max(3.0, options_.min_inlier_fraction * samples) ||
+                static_cast<double>(below) > options_.max_below_fraction * samples)
+                return std::nullopt;
+            return refined;
+        }
+
+        GroundOptions options_;
+        GroundSurface surface_;
+        std::vector<std::vector<Eigen::Vector3d>> lowest_;
+        std::vector<Eigen::Vector3d> samples_;
+        std::vector<bool> has_sample_;
+    };
+
+    std::string GroundOptions::validate() const
+    {
+        const std::pair<const char *, double> positives[] = {
+            {"cell_size", cell_size}, {"half_extent", half_extent}, {"fit_radius", fit_radius},
+            {"inlier_distance", inlier_distance}};
+        for (const auto &[name, value] : positives)
+            if (!std::isfinite(value) || value <= 0.0)
+                return std::string(name) + ": must be a finite number > 0, got " + std::to_string(value);
+        if (half_extent / cell_size > 4096.0)
+            return "half_extent: at most 4096 cells of cell_size, got " + std::to_string(half_extent / cell_size);
+        if (low_rank < 0 || low_rank > 64)
+            return "low_rank: must lie in [0, 64], got " + std::to_string(low_rank);
+        if (!std::isfinite(fallback_radius) || fallback_radius < 0.0)
+            return "fallback_radius: must be a finite number >= 0, got " + std::to_string(fallback_radius);
+        if (!(max_below_fraction >= 0.0 && max_below_fraction <= 1.0))
+            return "max_below_fraction: must lie in [0, 1], got " + std::to_string(max_below_fraction);
+        if (min_patch_cells < 3)
+            return "min_patch_cells: must be >= 3, got " + std::to_string(min_patch_cells);
+        if (!(min_inlier_fraction > 0.0 && min_inlier_fraction <= 1.0))
+            return "min_inlier_fraction: must lie in (0, 1], got " + std::to_string(min_inlier_fraction);
+        if (!(max_slope_deg > 0.0 && max_slope_deg < 90.0))
+            return "max_slope_deg: must lie in (0, 90), got " + std::to_string(max_slope_deg);
+        if (!std::isfinite(below_weight) || below_weight < 0.0)
+            return "below_weight: must be a finite number >= 0, got " + std::to_string(below_weight);
+        if (ransac_iterations <= 0)
+            return "ransac_iterations: must be > 0, got " + std::to_string(ransac_iterations);
+        return "";
+    }
+
+    GroundSurface GroundSurface::estimate(const std::vector<Eigen::Vector3f> &points, const GroundOptions &options)
+    {
+        throwIfInvalid(options, "ground");
+        return GroundSurfaceBuilder(options).build(points);
+    }
+
+    std::optional<std::size_t> GroundSurface::cellIndex(double x, double y) const
+    {
+        if (cells_per_side_ == 0 || !std::isfinite(x) || !std::isfinite(y))
+            return std::nullopt;
+        const double fx = std::floor((x + half_extent_) / cell_size_);
+        const double fy = std::floor((y + half_extent_) / cell_size_);
+        if (fx < 0.0 || fy < 0.0 || fx >= cells_per_side_ || fy >= cells_per_side_)
+            return std::nullopt;
+        return static_cast<std::size_t>(fy) * static_cast<std::size_t>(cells_per_side_) + static_cast<std::size_t>(fx);
+    }
+
+    std::optional<double> GroundSurface::heightAt(double x, double y) const
+    {
+        const std::optional<std::size_t> cell = cellIndex(x, y);
+        if (!cell || !planes_[*cell].valid)
+            return std::nullopt;
+        const Plane &plane = planes_[*cell];
+        return plane.a * x + plane.b * y + plane.c;
+    }
+
+    std::optional<std::pair<double, Eigen::Vector3d>> GroundSurface::heightAndFoot(const Eigen::Vector3d &p,
+                                                                                    const Eigen::Vector3d &up) const
+    {
+        const std::optional<std::size_t> cell = cellIndex(p.x(), p.y());
+        if (!cell || !planes_[*cell].valid || !up.allFinite())
+            return std::nullopt;
+        const Plane &plane = planes_[*cell];
+        // (p - t up).z = a (p - t up).x + b (p - t up).y + c, solved for t.
+        const double denominator = up.z() - plane.a * up.x() - plane.b * up.y();
+        if (std::abs(denominator) < 1e-3)
+            return std::nullopt;
+        const double t = (p.z() - (plane.a * p.x() + plane.b * p.y() + plane.c)) / denominator;
+        return std::make_pair(t, Eigen::Vector3d(p - t * up));
+    }
+
+    std::size_t GroundSurface::groundCellCount() const
+    {
+        return static_cast<std::size_t>(
+            std::count_if(planes_.begin(), planes_.end(), [](const Plane &plane) { return plane.valid; }));
+    }
+}  // namespace trav::labels
