@@ -15,7 +15,7 @@ option(TRAV_BUILD_TESTS "Build the tests" ON)
 option(TRAV_BUILD_DEMOS "Build the trav command line and the examples" ON)
 option(TRAV_BUILD_BENCHMARKS "Build the Google Benchmark programs" ON)
 option(TRAV_INSTALL_TEST "Test the installed package with a consumer project" ON)
-option(TRAV_BUILD_PERCEPTION "Build trav::sim, trav::bev and trav::labels (issue 3, in progress)" OFF)
+option(TRAV_BUILD_PERCEPTION "Build trav::sim, trav::bev, trav::labels and trav::dataset (needs PCL and OctoMap)" ON)
 option(TRAV_SANITIZE "Build with ASan + UBSan" OFF)
 option(TRAV_TSAN "Build with ThreadSanitizer" OFF)
 

@@ -19,8 +19,16 @@ add_executable(trav
   trav/PlanCommand.cpp
   trav/BenchCommand.cpp
   trav/ExportCostmapCommand.cpp
+  trav/EvalCommand.cpp
 )
-target_link_libraries(trav PRIVATE trav_app CLI11::CLI11 trav_warnings)
+target_link_libraries(trav PRIVATE trav_app trav_eval CLI11::CLI11 trav_warnings)
+if(TARGET trav_dataset)
+  # trav simulate, trav bev: the perception modules (TRAV_BUILD_PERCEPTION).
+  target_sources(trav_app PRIVATE app/DatasetPreview.cpp)
+  target_link_libraries(trav_app PUBLIC trav_sim trav_dataset)
+  target_compile_definitions(trav_app PUBLIC TRAV_HAVE_PERCEPTION)
+  target_sources(trav PRIVATE trav/SimulateCommand.cpp trav/BevCommand.cpp)
+endif()
 install(TARGETS trav RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 
 # Embedding the plugin in someone else's OMPL code (kept under 40 lines).

@@ -39,14 +39,19 @@ target_link_libraries(trav_curves PUBLIC trav_ompl PRIVATE $<BUILD_INTERFACE:tra
 # trav::drive — recorded drives (trav-drive/1): reading, writing, camera model, pose interpolation.
 add_subdirectory(drive)
 
-# Issue 3, in progress, built only on request until their CI cost is measured:
+# trav::eval — scoring predictions against ground truth (AUROC, AP, F1 at tau*, curves); no OMPL / PCL / LibTorch.
+add_subdirectory(eval)
+
+# Perception (on by default; -DTRAV_BUILD_PERCEPTION=OFF leaves out PCL and OctoMap):
 # trav::sim — synthetic off-road worlds and sensors that write trav-drive/1 drives;
 # trav::bev — the environmental BEV: colouring sweeps from the cameras, fusing them with odometry, rasterising;
-# trav::labels — self-supervised labels: wheel tracks (eq. 4) and a conservative LiDAR + OctoMap obstacle detector.
+# trav::labels — self-supervised labels: wheel tracks (eq. 4) and a conservative LiDAR + OctoMap obstacle detector;
+# trav::dataset — a drive's BEVs and labels as the files the learning module trains on.
 if(TRAV_BUILD_PERCEPTION)
   add_subdirectory(sim)
   add_subdirectory(bev)
   add_subdirectory(labels)
+  add_subdirectory(dataset)
 endif()
 
 set(TRAV_EXPORTED_TARGETS ${TRAV_EXPORTED_TARGETS} trav_core trav_io trav_curves PARENT_SCOPE)

@@ -18,10 +18,10 @@ endfunction()
 
 # The ThreadSanitizer job builds only the folders with threaded tests: PCL's OpenNI2 dependency trips TSan
 # when it is merely loaded.
-set(TRAV_TEST_DIRS "core;curves;io;drive;plugin;planners;demos;consumer;benchmarks" CACHE STRING
+set(TRAV_TEST_DIRS "core;curves;io;drive;eval;plugin;planners;demos;consumer;benchmarks" CACHE STRING
   "Test folders to build")
 if(TRAV_BUILD_PERCEPTION)
-  list(APPEND TRAV_TEST_DIRS sim bev labels)
+  list(APPEND TRAV_TEST_DIRS sim bev labels dataset)
 endif()
 foreach(dir ${TRAV_TEST_DIRS})
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${dir}/CMakeLists.txt)

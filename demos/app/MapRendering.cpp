@@ -100,8 +100,13 @@ namespace trav::app
 
     void MapCanvas::save(const std::string &path) const
     {
-        io::writeFileAtomically(path, [this, &path](const std::string &temp) {
-            if (!cv::imwrite(temp, image_))
+        writePngAtomically(path, image_);
+    }
+
+    void writePngAtomically(const std::string &path, const cv::Mat &image)
+    {
+        io::writeFileAtomically(path, [&image, &path](const std::string &temp) {
+            if (!cv::imwrite(temp, image))
                 throw InputError("cannot write the PNG image '" + path + "'");
         });
     }

@@ -14,6 +14,9 @@
 namespace trav::app
 {
     /// \brief A map drawn as an image, world +y up, with the mapping from world [m] to pixels.
+    /// \brief Writes `image` (8-bit BGR or grey) as a PNG, atomically. \throws InputError naming the path.
+    void writePngAtomically(const std::string &path, const cv::Mat &image);
+
     class MapCanvas
     {
     public:

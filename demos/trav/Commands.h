@@ -14,4 +14,9 @@ namespace trav::app
     void addPlanCommand(CLI::App &app, CommandRunner &run);
     void addBenchCommand(CLI::App &app, CommandRunner &run);
     void addExportCostmapCommand(CLI::App &app, CommandRunner &run);
+    void addEvalCommand(CLI::App &app, CommandRunner &run);
+#ifdef TRAV_HAVE_PERCEPTION
+    void addSimulateCommand(CLI::App &app, CommandRunner &run);
+    void addBevCommand(CLI::App &app, CommandRunner &run);
+#endif
 }  // namespace trav::app

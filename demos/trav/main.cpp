@@ -16,6 +16,11 @@ int main(int argc, char **argv)
     trav::app::addPlanCommand(app, run);
     trav::app::addBenchCommand(app, run);
     trav::app::addExportCostmapCommand(app, run);
+    trav::app::addEvalCommand(app, run);
+#ifdef TRAV_HAVE_PERCEPTION
+    trav::app::addSimulateCommand(app, run);
+    trav::app::addBevCommand(app, run);
+#endif
     try
     {
         app.parse(argc, argv);

@@ -7,6 +7,7 @@
 
 #include <opencv2/imgcodecs.hpp>
 
+#include <cmath>
 #include <optional>
 #include <utility>
 
@@ -26,6 +27,21 @@ namespace trav::labels
             cv::Mat equal;
             cv::compare(image, cv::Scalar(value), equal, cv::CMP_EQ);
             return static_cast<std::size_t>(cv::countNonZero(equal));
+        }
+
+        /// The cells whose centre lies inside the body footprint (vehicle frame: x forward from the rear axle).
+        cv::Mat bodyFootprintMask(const drive::VehicleGeometry &vehicle, const LabelGrid &grid)
+        {
+            cv::Mat mask = grid.makeImage(0);
+            const double rear = -vehicle.rearOverhang(), front = vehicle.length - vehicle.rearOverhang();
+            for (int row = 0; row < grid.cells(); ++row)
+                for (int col = 0; col < grid.cells(); ++col)
+                {
+                    const Eigen::Vector2d centre = grid.cellCentre(BevCell{row, col});
+                    if (centre.x() >= rear && centre.x() <= front && std::abs(centre.y()) <= 0.5 * vehicle.width)
+                        mask.at<std::uint8_t>(row, col) = 255;
+                }
+            return mask;
         }
 
         const LabelGeneratorOptions &validated(const LabelGeneratorOptions &options)
@@ -75,7 +91,7 @@ namespace trav::labels
                                    const Eigen::Isometry3d &T_vehicle_lidar, const LabelGeneratorOptions &options,
                                    const LabelGrid &grid)
         : options_(validated(options)), grid_(grid), poses_(std::move(poses)),
-          sensor_origin_vehicle_(T_vehicle_lidar.translation()), wheels_(vehicle, options.wheels, grid),
+          own_footprint_(bodyFootprintMask(vehicle, grid)), sensor_origin_vehicle_(T_vehicle_lidar.translation()), wheels_(vehicle, options.wheels, grid),
           obstacles_(options.obstacles, grid)
     {
         if (!sensor_origin_vehicle_.allFinite())
@@ -112,9 +128,10 @@ namespace trav::labels
         const Eigen::Isometry3d T_odom_vehicle = poses_.poseAt(stamp).value_or(Eigen::Isometry3d::Identity());
         const ObstacleLabels obstacles =
             detectObstacles(result.has_pose, T_odom_vehicle, points_vehicle, result.skipped_non_finite);
-        const cv::Mat blocked = options_.obstacles_only_where_observed
-                                    ? maskedBy(obstacles.non_traversable, observed)
-                                    : obstacles.non_traversable;
+        cv::Mat blocked = options_.obstacles_only_where_observed ? maskedBy(obstacles.non_traversable, observed)
+                                                                 : obstacles.non_traversable.clone();
+        if (options_.clear_own_footprint)
+            blocked.setTo(0, own_footprint_);
         result.labels = combineLabels(wheels.traversable, blocked, &result.conflicting_cells);
         result.traversable_cells = countValue(result.labels, kLabelTraversable);
         result.non_traversable_cells = countValue(result.labels, kLabelNonTraversable);

@@ -3,6 +3,8 @@
 /// \brief Helpers of the trav::bev tests: a temporary folder, the shared data folder, cameras and images
 /// that make projections checkable, InputError checks.
 
+#include "TempDir.h"
+
 #include "trav/core/Error.h"
 #include "trav/drive/CameraModel.h"
 
@@ -21,35 +23,7 @@ namespace trav::bev::test
     namespace fs = std::filesystem;
 
     /// \brief A fresh folder under the system's temp folder, removed with its contents at the end.
-    class TempDir
-    {
-    public:
-        TempDir()
-        {
-            std::string pattern = (fs::temp_directory_path() / "trav_bev_test_XXXXXX").string();
-            if (::mkdtemp(pattern.data()) == nullptr)
-                throw std::runtime_error("mkdtemp failed");
-            path_ = pattern;
-        }
-        TempDir(const TempDir &) = delete;
-        TempDir &operator=(const TempDir &) = delete;
-        ~TempDir()
-        {
-            std::error_code ignored;
-            fs::remove_all(path_, ignored);
-        }
-        std::string file(const std::string &name) const
-        {
-            return (path_ / name).string();
-        }
-        std::string str() const
-        {
-            return path_.string();
-        }
-
-    private:
-        fs::path path_;
-    };
+    using TempDir = trav::test::TempDir;
 
     /// \brief The folder of a real drive under shared/data; empty when absent.
     inline std::string realDrive(const std::string &name)

@@ -184,3 +184,53 @@ namespace trav
         EXPECT_TRUE(fs::exists(dir_ / "cost.png"));
     }
 }  // namespace trav
+
+#ifdef TRAV_HAVE_PERCEPTION
+namespace trav
+{
+    // trav simulate -> trav bev: a drive, then its dataset with labels, precision and a preview.
+    TEST(CliPerception, SimulatesADriveAndBuildsItsDataset)
+    {
+        const fs::path dir = fs::temp_directory_path() / ("trav_cli_perception_" + std::to_string(::getpid()));
+        fs::remove_all(dir);
+        fs::create_directories(dir);
+        const std::string drive = (dir / "drive").string(), data = (dir / "data").string();
+
+        Outcome outcome = runCommand("simulate --scenario offroad-winter --seed 2 --frames 4 --out " + drive);
+        ASSERT_EQ(outcome.exit_code, 0) << outcome.output;
+        EXPECT_TRUE(fs::exists(dir / "drive" / "drive.yaml"));
+
+        outcome = runCommand("bev --drive " + drive + " --out " + data + " --preview-frames 2");
+        ASSERT_EQ(outcome.exit_code, 0) << outcome.output;
+        EXPECT_NE(outcome.output.find("non-traversable  precision"), std::string::npos) << outcome.output;
+        for (const char *file : {"index.csv", "dataset.json", "preview.png", "bev_rgb/000003.png",
+                                 "bev_geom/000003.png", "labels/000003.png"})
+            EXPECT_TRUE(fs::exists(dir / "data" / file)) << file;
+
+        outcome = runCommand("bev --drive " + drive + " --out " + data);  // in use: refused, nothing touched
+        EXPECT_EQ(outcome.exit_code, 2) << outcome.output;
+        EXPECT_NE(outcome.output.find("not empty"), std::string::npos) << outcome.output;
+        outcome = runCommand("bev --drive " + drive + " --out " + data + " --overwrite");
+        EXPECT_EQ(outcome.exit_code, 0) << outcome.output;
+
+        const std::string fresh = (dir / "fresh").string();
+        const struct
+        {
+            std::string arguments, expected;
+        } cases[] = {
+            {"simulate --scenario moon --out " + fresh, "moon"},
+            {"simulate --frames 0 --out " + fresh, "frames"},
+            {"bev --drive " + (dir / "missing").string() + " --out " + fresh, "missing"},
+            {"bev --drive " + drive + " --out " + fresh + " --camera rear", "rear"},
+        };
+        for (const auto &c : cases)
+        {
+            outcome = runCommand(c.arguments);
+            EXPECT_EQ(outcome.exit_code, 2) << c.arguments << "\n" << outcome.output;
+            EXPECT_NE(outcome.output.find(c.expected), std::string::npos) << c.arguments << "\n" << outcome.output;
+            EXPECT_FALSE(fs::exists(fresh)) << c.arguments;
+        }
+        fs::remove_all(dir);
+    }
+}  // namespace trav
+#endif

@@ -3,6 +3,8 @@
 /// \brief Helpers of the trav::drive tests: a temporary folder, small files, a valid small drive written
 /// by hand, and checks of InputError messages.
 
+#include "TempDir.h"
+
 #include "trav/core/Error.h"
 #include "trav/drive/DriveSpec.h"
 #include "trav/drive/PointCloud.h"
@@ -26,36 +28,7 @@ namespace trav::drive::test
     namespace fs = std::filesystem;
 
     /// \brief A fresh folder under the system's temp folder, removed with its contents at the end.
-    class TempDir
-    {
-    public:
-        TempDir()
-        {
-            std::string pattern = (fs::temp_directory_path() / "trav_drive_test_XXXXXX").string();
-            if (::mkdtemp(pattern.data()) == nullptr)
-                throw std::runtime_error("mkdtemp failed");
-            path_ = pattern;
-        }
-        TempDir(const TempDir &) = delete;
-        TempDir &operator=(const TempDir &) = delete;
-        ~TempDir()
-        {
-            std::error_code ignored;
-            fs::remove_all(path_, ignored);
-        }
-        /// \brief The path of `name` inside the folder.
-        std::string file(const std::string &name) const
-        {
-            return (path_ / name).string();
-        }
-        std::string str() const
-        {
-            return path_.string();
-        }
-
-    private:
-        fs::path path_;
-    };
+    using TempDir = trav::test::TempDir;
 
     /// \brief Every file below `folder`, relative to it, sorted.
     inline std::vector<std::string> filesBelow(const std::string &folder)

@@ -3,6 +3,8 @@
 /// \brief Helpers of the trav::io tests: a temporary folder, small files, and checks of InputError
 /// messages.
 
+#include "TempDir.h"
+
 #include "trav/core/Error.h"
 
 #include <gtest/gtest.h>
@@ -24,45 +26,7 @@
 namespace trav::io::test
 {
     /// \brief A fresh folder under the system's temp folder, removed with its contents at the end.
-    class TempDir
-    {
-    public:
-        TempDir()
-        {
-            std::string pattern = (std::filesystem::temp_directory_path() / "trav_io_test_XXXXXX").string();
-            if (::mkdtemp(pattern.data()) == nullptr)
-                throw std::runtime_error("mkdtemp failed");
-            path_ = pattern;
-        }
-        TempDir(const TempDir &) = delete;
-        TempDir &operator=(const TempDir &) = delete;
-        ~TempDir()
-        {
-            std::error_code ignored;
-            std::filesystem::remove_all(path_, ignored);
-        }
-        /// \brief The path of `name` inside the folder.
-        std::string file(const std::string &name) const
-        {
-            return (path_ / name).string();
-        }
-        const std::filesystem::path &path() const
-        {
-            return path_;
-        }
-        /// \brief The names of the entries in the folder, sorted.
-        std::vector<std::string> entries() const
-        {
-            std::vector<std::string> names;
-            for (const auto &entry : std::filesystem::directory_iterator(path_))
-                names.push_back(entry.path().filename().string());
-            std::sort(names.begin(), names.end());
-            return names;
-        }
-
-    private:
-        std::filesystem::path path_;
-    };
+    using TempDir = trav::test::TempDir;
 
     inline void writeText(const std::string &path, const std::string &text)
     {

@@ -3,6 +3,8 @@
 /// \brief Helpers of the trav::labels tests: the shared data folder, a temporary folder, and a small
 /// synthetic LiDAR that casts rays into a scene of a ground surface and boxes.
 
+#include "TempDir.h"
+
 #include <Eigen/Geometry>
 #include <opencv2/core.hpp>
 
@@ -41,31 +43,7 @@ namespace trav::labels::test
     }
 
     /// \brief A fresh folder under the system's temp folder, removed with its contents at the end.
-    class TempDir
-    {
-    public:
-        TempDir()
-        {
-            std::string pattern = (fs::temp_directory_path() / "trav_labels_test_XXXXXX").string();
-            if (::mkdtemp(pattern.data()) == nullptr)
-                throw std::runtime_error("mkdtemp failed");
-            path_ = pattern;
-        }
-        TempDir(const TempDir &) = delete;
-        TempDir &operator=(const TempDir &) = delete;
-        ~TempDir()
-        {
-            std::error_code ignored;
-            fs::remove_all(path_, ignored);
-        }
-        std::string file(const std::string &name) const
-        {
-            return (path_ / name).string();
-        }
-
-    private:
-        fs::path path_;
-    };
+    using TempDir = trav::test::TempDir;
 
     /// \brief An axis-aligned box in the world frame [m].
     struct Box

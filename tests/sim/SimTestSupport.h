@@ -2,6 +2,8 @@
 /// \file
 /// \brief Helpers of the trav::sim tests: a temporary folder, AUROC, error-message checks, small sensors.
 
+#include "TempDir.h"
+
 #include "trav/core/Error.h"
 #include "trav/sim/Simulation.h"
 
@@ -21,31 +23,7 @@ namespace trav::sim::test
     namespace fs = std::filesystem;
 
     /// \brief A fresh folder under the system's temp folder, removed with its contents at the end.
-    class TempDir
-    {
-    public:
-        TempDir()
-        {
-            std::string pattern = (fs::temp_directory_path() / "trav_sim_test_XXXXXX").string();
-            if (::mkdtemp(pattern.data()) == nullptr)
-                throw std::runtime_error("mkdtemp failed");
-            path_ = pattern;
-        }
-        TempDir(const TempDir &) = delete;
-        TempDir &operator=(const TempDir &) = delete;
-        ~TempDir()
-        {
-            std::error_code ignored;
-            fs::remove_all(path_, ignored);
-        }
-        std::string file(const std::string &name) const
-        {
-            return (path_ / name).string();
-        }
-
-    private:
-        fs::path path_;
-    };
+    using TempDir = trav::test::TempDir;
 
     /// \brief The area under the ROC curve of `score` separating `negatives` (label 1, should score
     /// higher) from `positives` (label 0): P(score_negative > score_positive) + P(tie) / 2.

@@ -28,6 +28,10 @@ namespace trav::labels
         /// \brief Label obstacles only in observed cells, like wheel tracks (the labels train a network on
         /// the BEV, which has nothing elsewhere). false: obstacles wherever the LiDAR is sure.
         bool obstacles_only_where_observed = true;
+        /// \brief No obstacle labels inside the vehicle's own body footprint at the frame's pose: the
+        /// vehicle stands there, so returns from it are its own body (RELLIS-3D's LiDAR sees the vehicle's
+        /// roof rack and bumper), never terrain it cannot drive.
+        bool clear_own_footprint = true;
 
         /// \brief Empty when valid, else what is wrong, naming the option (e.g. "wheels.sample_step: ...").
         std::string validate() const;
@@ -101,6 +105,7 @@ namespace trav::labels
         LabelGeneratorOptions options_;
         LabelGrid grid_;
         drive::PoseTrack poses_;
+        cv::Mat own_footprint_;  ///< grid-sized CV_8UC1, 255 inside the vehicle's body footprint
         Eigen::Vector3d sensor_origin_vehicle_;
         WheelTrackLabeller wheels_;
         ObstacleDetector obstacles_;
