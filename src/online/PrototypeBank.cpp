@@ -1,0 +1,334 @@
+#include "trav/online/PrototypeBank.h"
+
+#include "trav/core/Error.h"
+
+#include <ATen/ATen.h>
+#include <nlohmann/json.hpp>
+
+#include <cmath>
+#include <cstdio>
+#include <fstream>
+#include <limits>
+#include <sstream>
+
+namespace trav::online
+{
+    namespace
+    {
+        constexpr const char *kBankFormat = "trav-prototypes/1";
+
+        /// Normalises `values` [dimension] in place; false when a value is not finite or the norm is zero.
+        bool normaliseInPlace(float *values, int dimension)
+        {
+            double squared = 0.0;
+            for (int i = 0; i < dimension; ++i)
+            {
+                if (!std::isfinite(values[i]))
+                    return false;
+                squared += static_cast<double>(values[i]) * values[i];
+            }
+            if (!(squared > 0.0))
+                return false;
+            const float inverse = static_cast<float>(1.0 / std::sqrt(squared));
+            for (int i = 0; i < dimension; ++i)
+                values[i] *= inverse;
+            return true;
+        }
+
+        float dot(const float *a, const float *b, int dimension)
+        {
+            float sum = 0.0F;
+            for (int i = 0; i < dimension; ++i)
+                sum += a[i] * b[i];
+            return sum;
+        }
+
+        at::Tensor rowsOnCpu(const at::Tensor &rows, int dimension, const std::string &what)
+        {
+            if (!rows.defined() || rows.dim() != 2 || rows.size(1) != dimension)
+            {
+                std::ostringstream shape;
+                shape << (rows.defined() ? rows.sizes() : at::IntArrayRef{});
+                throw InputError(what + ": expected a [N, " + std::to_string(dimension) + "] tensor, got " +
+                                 shape.str());
+            }
+            return rows.to(at::kCPU, at::kFloat).contiguous();
+        }
+
+        void writeTextAtomically(const std::string &path, const std::string &text)
+        {
+            const std::string temp = path + ".tmp";
+            {
+                std::ofstream file(temp, std::ios::binary | std::ios::trunc);
+                file << text;
+                file.flush();
+                if (!file)
+                {
+                    std::remove(temp.c_str());
+                    throw InputError(path + ": cannot write the prototype bank");
+                }
+            }
+            if (std::rename(temp.c_str(), path.c_str()) != 0)
+            {
+                std::remove(temp.c_str());
+                throw InputError(path + ": cannot write the prototype bank (rename failed)");
+            }
+        }
+    }  // namespace
+
+    const char *toString(PrototypeMode mode)
+    {
+        return mode == PrototypeMode::Fixed ? "fixed" : "adaptive";
+    }
+
+    PrototypeMode parsePrototypeMode(const std::string &text)
+    {
+        if (text == "adaptive")
+            return PrototypeMode::Adaptive;
+        if (text == "fixed")
+            return PrototypeMode::Fixed;
+        throw InputError("prototypes: unknown '" + text + "' (adaptive or fixed)");
+    }
+
+    std::string PrototypeBankOptions::validate() const
+    {
+        if (!(new_prototype_similarity > -1.0 && new_prototype_similarity <= 1.0))
+            return "new_prototype_similarity: must be in (-1, 1] (got " + std::to_string(new_prototype_similarity) +
+                   ")";
+        if (!(momentum >= 0.0 && momentum < 1.0))
+            return "momentum: must be in [0, 1) (got " + std::to_string(momentum) + ")";
+        if (capacity < 1)
+            return "capacity: must be >= 1 (got " + std::to_string(capacity) + ")";
+        return {};
+    }
+
+    PrototypeBank::PrototypeBank(int dimension, const PrototypeBankOptions &options)
+        : dimension_(dimension), options_(options)
+    {
+        throwIfInvalid(options, "prototype bank");
+        if (dimension < 1)
+            throw InputError("prototype bank: dimension must be >= 1 (got " + std::to_string(dimension) + ")");
+    }
+
+    PrototypeBank::PrototypeBank(const at::Tensor &prototypes, const PrototypeBankOptions &options)
+        : PrototypeBank(prototypes.defined() && prototypes.dim() == 2 ? static_cast<int>(prototypes.size(1)) : 0,
+                        options)
+    {
+        const at::Tensor rows = rowsOnCpu(prototypes, dimension_, "prototype bank: prototypes");
+        if (rows.size(0) < 1 || rows.size(0) > options.capacity)
+            throw InputError("prototype bank: " + std::to_string(rows.size(0)) + " prototypes, need 1 .. capacity (" +
+                             std::to_string(options.capacity) + ")");
+        std::vector<float> row(static_cast<std::size_t>(dimension_));
+        for (std::int64_t k = 0; k < rows.size(0); ++k)
+        {
+            const float *source = rows.data_ptr<float>() + k * dimension_;
+            row.assign(source, source + dimension_);
+            if (!normaliseInPlace(row.data(), dimension_))
+                throw InputError("prototype bank: prototype " + std::to_string(k) + " is not finite or is zero");
+            add(row.data(), 1);
+        }
+    }
+
+    void PrototypeBank::add(const float *unit_sample, std::int64_t count)
+    {
+        values_.insert(values_.end(), unit_sample, unit_sample + dimension_);
+        counts_.push_back(count);
+    }
+
+    void PrototypeBank::mergeClosestPair()
+    {
+        std::size_t best_a = 0, best_b = 1;
+        float best = -std::numeric_limits<float>::infinity();
+        for (std::size_t a = 0; a < size(); ++a)
+            for (std::size_t b = a + 1; b < size(); ++b)
+                if (const float s = dot(prototype(a), prototype(b), dimension_); s > best)
+                {
+                    best = s;
+                    best_a = a;
+                    best_b = b;
+                }
+        const double weight_a = static_cast<double>(counts_[best_a]), weight_b = static_cast<double>(counts_[best_b]);
+        float *merged = prototype(best_a);
+        const float *other = prototype(best_b);
+        for (int i = 0; i < dimension_; ++i)
+            merged[i] = static_cast<float>((weight_a * merged[i] + weight_b * other[i]) / (weight_a + weight_b));
+        if (!normaliseInPlace(merged, dimension_))  // opposite vectors of equal weight: keep the first
+            std::copy(prototype(best_a), prototype(best_a) + dimension_, merged);
+        counts_[best_a] += counts_[best_b];
+        values_.erase(values_.begin() + static_cast<std::ptrdiff_t>(best_b * dimension_),
+                      values_.begin() + static_cast<std::ptrdiff_t>((best_b + 1) * dimension_));
+        counts_.erase(counts_.begin() + static_cast<std::ptrdiff_t>(best_b));
+    }
+
+    PrototypeUpdate PrototypeBank::observe(const at::Tensor &samples)
+    {
+        const at::Tensor rows = rowsOnCpu(samples, dimension_, "prototype bank: samples");
+        PrototypeUpdate update;
+        if (options_.mode == PrototypeMode::Fixed)
+        {
+            update.skipped = static_cast<std::size_t>(rows.size(0));
+            return update;
+        }
+        const float alpha = static_cast<float>(options_.new_prototype_similarity);
+        const float m = static_cast<float>(options_.momentum);
+        std::vector<float> z(static_cast<std::size_t>(dimension_));
+        for (std::int64_t n = 0; n < rows.size(0); ++n)
+        {
+            const float *source = rows.data_ptr<float>() + n * dimension_;
+            z.assign(source, source + dimension_);
+            if (!normaliseInPlace(z.data(), dimension_))
+            {
+                ++update.skipped;
+                continue;
+            }
+            ++update.samples;
+            std::size_t best_index = 0;
+            float best = -std::numeric_limits<float>::infinity();
+            for (std::size_t k = 0; k < size(); ++k)
+                if (const float s = dot(z.data(), prototype(k), dimension_); s > best)
+                {
+                    best = s;
+                    best_index = k;
+                }
+            if (empty() || best < alpha)
+            {
+                if (size() >= static_cast<std::size_t>(options_.capacity))
+                {
+                    if (options_.capacity == 1)
+                    {
+                        // Nothing to merge: a one-prototype queue follows the newest environment instead.
+                        std::copy(z.begin(), z.end(), prototype(0));
+                        counts_[0] = 1;
+                        ++update.opened;
+                        continue;
+                    }
+                    mergeClosestPair();
+                    ++update.merged;
+                }
+                add(z.data(), 1);
+                ++update.opened;
+                continue;
+            }
+            float *v = prototype(best_index);
+            for (int i = 0; i < dimension_; ++i)
+                v[i] = m * v[i] + (1.0F - m) * z[i];
+            normaliseInPlace(v, dimension_);  // m v + (1 - m) z with s >= alpha > -1 is never zero
+            ++counts_[best_index];
+            ++update.updated;
+        }
+        return update;
+    }
+
+    at::Tensor PrototypeBank::similarity(const at::Tensor &features) const
+    {
+        if (!features.defined() || features.dim() != 2 || features.size(1) != dimension_)
+            throw InputError("prototype bank: similarity needs [N, " + std::to_string(dimension_) + "] features");
+        if (empty())
+            throw InputError("prototype bank: no prototype yet (nothing has been driven over)");
+        const at::Tensor bank = prototypes().to(features.device(), features.scalar_type());
+        const at::Tensor unit = features / features.norm(2, {1}, true).clamp_min(1e-12);
+        return std::get<0>(at::matmul(unit, bank.t()).max(1));
+    }
+
+    at::Tensor PrototypeBank::prototypes() const
+    {
+        return at::from_blob(const_cast<float *>(values_.data()),
+                             {static_cast<std::int64_t>(size()), static_cast<std::int64_t>(dimension_)}, at::kFloat)
+            .clone();
+    }
+
+    void PrototypeBank::save(const std::string &path) const
+    {
+        nlohmann::json json;
+        json["format"] = kBankFormat;
+        json["dimension"] = dimension_;
+        json["options"] = {{"mode", toString(options_.mode)},
+                           {"new_prototype_similarity", options_.new_prototype_similarity},
+                           {"momentum", options_.momentum},
+                           {"capacity", options_.capacity}};
+        json["counts"] = counts_;
+        nlohmann::json rows = nlohmann::json::array();
+        for (std::size_t k = 0; k < size(); ++k)
+            rows.push_back(std::vector<float>(prototype(k), prototype(k) + dimension_));
+        json["prototypes"] = rows;
+        writeTextAtomically(path, json.dump() + "\n");
+    }
+
+    PrototypeBank PrototypeBank::load(const std::string &path)
+    {
+        return loadFile(path, nullptr);
+    }
+
+    PrototypeBank PrototypeBank::load(const std::string &path, const PrototypeBankOptions &options)
+    {
+        return loadFile(path, &options);
+    }
+
+    namespace
+    {
+        nlohmann::json parseBankFile(const std::string &path)
+        {
+            std::ifstream file(path);
+            if (!file)
+                throw InputError(path + ": cannot open the prototype bank");
+            try
+            {
+                nlohmann::json json = nlohmann::json::parse(file);
+                if (!json.is_object() || json.value("format", "") != kBankFormat)
+                    throw InputError(path + ": format: expected '" + std::string(kBankFormat) + "'");
+                return json;
+            }
+            catch (const nlohmann::json::exception &e)
+            {
+                throw InputError(path + ": not a prototype bank (" + e.what() + ")");
+            }
+        }
+    }  // namespace
+
+    PrototypeBank PrototypeBank::loadFile(const std::string &path, const PrototypeBankOptions *override_options)
+    {
+        const nlohmann::json json = parseBankFile(path);
+        try
+        {
+            const int dimension = json.at("dimension").get<int>();
+            PrototypeBankOptions options;
+            if (override_options)
+                options = *override_options;
+            else
+            {
+                const nlohmann::json &stored = json.at("options");
+                options.mode = parsePrototypeMode(stored.at("mode").get<std::string>());
+                options.new_prototype_similarity = stored.at("new_prototype_similarity").get<double>();
+                options.momentum = stored.at("momentum").get<double>();
+                options.capacity = stored.at("capacity").get<int>();
+                if (const std::string problem = options.validate(); !problem.empty())
+                    throw InputError(path + ": options." + problem);
+            }
+            const auto &rows = json.at("prototypes");
+            const auto counts = json.at("counts").get<std::vector<std::int64_t>>();
+            if (!rows.is_array() || rows.size() != counts.size())
+                throw InputError(path + ": prototypes / counts: different lengths");
+            if (rows.empty())
+                return PrototypeBank(dimension, options);
+            std::vector<float> values;
+            for (std::size_t k = 0; k < rows.size(); ++k)
+            {
+                const auto row = rows[k].get<std::vector<float>>();
+                if (static_cast<int>(row.size()) != dimension)
+                    throw InputError(path + ": prototypes[" + std::to_string(k) + "]: " + std::to_string(row.size()) +
+                                     " values, dimension is " + std::to_string(dimension));
+                values.insert(values.end(), row.begin(), row.end());
+            }
+            const at::Tensor tensor =
+                at::from_blob(values.data(), {static_cast<std::int64_t>(rows.size()), dimension}, at::kFloat).clone();
+            PrototypeBank bank(tensor, options);
+            for (std::size_t k = 0; k < counts.size(); ++k)
+                bank.counts_[k] = std::max<std::int64_t>(1, counts[k]);
+            return bank;
+        }
+        catch (const nlohmann::json::exception &e)
+        {
+            throw InputError(path + ": malformed prototype bank (" + e.what() + ")");
+        }
+    }
+}  // namespace trav::online
