@@ -133,15 +133,29 @@ namespace trav::online
     {
         values_.insert(values_.end(), unit_sample, unit_sample + dimension_);
         counts_.push_back(count);
+        stale_.push_back(true);
     }
 
     void PrototypeBank::mergeClosestPair()
     {
+        const std::size_t k = size(), stride = static_cast<std::size_t>(options_.capacity);
+        pair_similarity_.resize(stride * stride);
+        for (std::size_t a = 0; a < k; ++a)
+            if (stale_[a])
+            {
+                for (std::size_t b = 0; b < k; ++b)
+                {
+                    const float s = a == b ? 1.0F : dot(prototype(a), prototype(b), dimension_);
+                    pair_similarity_[a * stride + b] = s;
+                    pair_similarity_[b * stride + a] = s;
+                }
+            }
+        std::fill(stale_.begin(), stale_.end(), false);
         std::size_t best_a = 0, best_b = 1;
         float best = -std::numeric_limits<float>::infinity();
-        for (std::size_t a = 0; a < size(); ++a)
-            for (std::size_t b = a + 1; b < size(); ++b)
-                if (const float s = dot(prototype(a), prototype(b), dimension_); s > best)
+        for (std::size_t a = 0; a < k; ++a)
+            for (std::size_t b = a + 1; b < k; ++b)
+                if (const float s = pair_similarity_[a * stride + b]; s > best)
                 {
                     best = s;
                     best_a = a;
@@ -158,6 +172,17 @@ namespace trav::online
         values_.erase(values_.begin() + static_cast<std::ptrdiff_t>(best_b * dimension_),
                       values_.begin() + static_cast<std::ptrdiff_t>((best_b + 1) * dimension_));
         counts_.erase(counts_.begin() + static_cast<std::ptrdiff_t>(best_b));
+        // Close the gap of row and column best_b in the cache; the merged prototype's row is stale.
+        for (std::size_t a = 0; a < k; ++a)
+        {
+            float *row = pair_similarity_.data() + a * stride;
+            std::copy(row + best_b + 1, row + k, row + best_b);
+        }
+        std::copy(pair_similarity_.begin() + static_cast<std::ptrdiff_t>((best_b + 1) * stride),
+                  pair_similarity_.begin() + static_cast<std::ptrdiff_t>(k * stride),
+                  pair_similarity_.begin() + static_cast<std::ptrdiff_t>(best_b * stride));
+        stale_.erase(stale_.begin() + static_cast<std::ptrdiff_t>(best_b));
+        stale_[best_a] = true;
     }
 
     PrototypeUpdate PrototypeBank::observe(const at::Tensor &samples)
@@ -199,6 +224,7 @@ namespace trav::online
                         // Nothing to merge: a one-prototype queue follows the newest environment instead.
                         std::copy(z.begin(), z.end(), prototype(0));
                         counts_[0] = 1;
+                        stale_[0] = true;
                         ++update.opened;
                         continue;
                     }
@@ -214,6 +240,7 @@ namespace trav::online
                 v[i] = m * v[i] + (1.0F - m) * z[i];
             normaliseInPlace(v, dimension_);  // m v + (1 - m) z with s >= alpha > -1 is never zero
             ++counts_[best_index];
+            stale_[best_index] = true;
             ++update.updated;
         }
         return update;
@@ -225,9 +252,19 @@ namespace trav::online
             throw InputError("prototype bank: similarity needs [N, " + std::to_string(dimension_) + "] features");
         if (empty())
             throw InputError("prototype bank: no prototype yet (nothing has been driven over)");
-        const at::Tensor bank = prototypes().to(features.device(), features.scalar_type());
-        const at::Tensor unit = features / features.norm(2, {1}, true).clamp_min(1e-12);
-        return std::get<0>(at::matmul(unit, bank.t()).max(1));
+        const at::Tensor bank_t = prototypes().to(features.device(), features.scalar_type()).t().contiguous();
+        // In row chunks: one [N, K] product of a whole BEV is a fresh 36 MB allocation each frame, and its
+        // page faults cost ~15x the arithmetic on a CPU (measured: 100 ms vs 7 ms for 90,000 x 32 x 100).
+        constexpr std::int64_t kChunkRows = 4096;
+        const std::int64_t rows = features.size(0);
+        at::Tensor best = at::empty({rows}, features.options());
+        for (std::int64_t start = 0; start < rows; start += kChunkRows)
+        {
+            const at::Tensor chunk = features.narrow(0, start, std::min(kChunkRows, rows - start));
+            const at::Tensor unit = chunk / chunk.norm(2, {1}, true).clamp_min(1e-12);
+            best.narrow(0, start, chunk.size(0)).copy_(at::mm(unit, bank_t).amax(1));
+        }
+        return best;
     }
 
     at::Tensor PrototypeBank::prototypes() const

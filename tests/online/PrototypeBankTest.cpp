@@ -10,6 +10,7 @@
 
 #include <cmath>
 #include <fstream>
+#include <vector>
 
 namespace trav::online
 {
@@ -77,6 +78,92 @@ namespace trav::online
             for (int i = 0; i < 20; ++i)
                 bank.observe(planar(0.5 * i));
             EXPECT_EQ(bank.size(), 3u);
+        }
+
+        /// The CRP of section III-D written plainly (brute-force closest pair), to check the bank's cache.
+        struct ReferenceBank
+        {
+            double alpha, m;
+            std::size_t capacity;
+            std::vector<std::vector<double>> v;
+            std::vector<std::int64_t> counts;
+
+            static void normalise(std::vector<double> &x)
+            {
+                double n = 0;
+                for (double e : x)
+                    n += e * e;
+                for (double &e : x)
+                    e /= std::sqrt(n);
+            }
+            static double dot(const std::vector<double> &a, const std::vector<double> &b)
+            {
+                double d = 0;
+                for (std::size_t i = 0; i < a.size(); ++i)
+                    d += a[i] * b[i];
+                return d;
+            }
+            void observe(std::vector<double> z)
+            {
+                normalise(z);
+                std::size_t best = 0;
+                double s = -2;
+                for (std::size_t k = 0; k < v.size(); ++k)
+                    if (dot(z, v[k]) > s)
+                        s = dot(z, v[best = k]);
+                if (v.empty() || s < alpha)
+                {
+                    if (v.size() == capacity)
+                    {
+                        std::size_t a = 0, b = 1;
+                        double closest = -2;
+                        for (std::size_t i = 0; i < v.size(); ++i)
+                            for (std::size_t j = i + 1; j < v.size(); ++j)
+                                if (dot(v[i], v[j]) > closest)
+                                {
+                                    closest = dot(v[i], v[j]);
+                                    a = i;
+                                    b = j;
+                                }
+                        for (std::size_t d = 0; d < z.size(); ++d)
+                            v[a][d] = (counts[a] * v[a][d] + counts[b] * v[b][d]) / double(counts[a] + counts[b]);
+                        normalise(v[a]);
+                        counts[a] += counts[b];
+                        v.erase(v.begin() + b);
+                        counts.erase(counts.begin() + b);
+                    }
+                    v.push_back(z);
+                    counts.push_back(1);
+                    return;
+                }
+                for (std::size_t d = 0; d < z.size(); ++d)
+                    v[best][d] = m * v[best][d] + (1 - m) * z[d];
+                normalise(v[best]);
+                ++counts[best];
+            }
+        };
+
+        TEST(PrototypeBank, MatchesAPlainImplementationOnARandomStream)
+        {
+            PrototypeBankOptions options;
+            options.capacity = 6;
+            options.new_prototype_similarity = 0.8;
+            options.momentum = 0.9;
+            PrototypeBank bank(3, options);
+            ReferenceBank reference{0.8, 0.9, 6, {}, {}};
+            at::manual_seed(7);
+            const at::Tensor samples = at::randn({400, 3});
+            for (std::int64_t n = 0; n < samples.size(0); ++n)
+            {
+                bank.observe(samples.narrow(0, n, 1));
+                reference.observe({samples[n][0].item<double>(), samples[n][1].item<double>(), samples[n][2].item<double>()});
+            }
+            ASSERT_EQ(bank.size(), reference.v.size());
+            EXPECT_EQ(bank.counts(), reference.counts);
+            const at::Tensor prototypes = bank.prototypes();
+            for (std::size_t k = 0; k < bank.size(); ++k)
+                for (int d = 0; d < 3; ++d)
+                    EXPECT_NEAR(prototypes[k][d].item<double>(), reference.v[k][d], 1e-4) << k << " " << d;
         }
 
         TEST(PrototypeBank, FixedModeNeverChanges)

@@ -124,5 +124,10 @@ namespace trav::online
         PrototypeBankOptions options_;
         std::vector<float> values_;        ///< K x D, row-major, unit rows
         std::vector<std::int64_t> counts_;  ///< K
+        /// \brief Cache for mergeClosestPair(): cosine similarity of prototype pairs (capacity x capacity,
+        /// row-major), valid for rows whose `stale_` flag is clear; momentum updates only mark rows stale,
+        /// so a merge costs O(K^2 + stale K D) instead of O(K^2 D).
+        std::vector<float> pair_similarity_;
+        std::vector<bool> stale_;
     };
 }  // namespace trav::online
