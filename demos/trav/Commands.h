@@ -19,4 +19,8 @@ namespace trav::app
     void addSimulateCommand(CLI::App &app, CommandRunner &run);
     void addBevCommand(CLI::App &app, CommandRunner &run);
 #endif
+#ifdef TRAV_HAVE_LEARNING
+    void addTrainCommand(CLI::App &app, CommandRunner &run);
+    void addRunCommand(CLI::App &app, CommandRunner &run);
+#endif
 }  // namespace trav::app

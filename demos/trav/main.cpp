@@ -21,6 +21,10 @@ int main(int argc, char **argv)
     trav::app::addSimulateCommand(app, run);
     trav::app::addBevCommand(app, run);
 #endif
+#ifdef TRAV_HAVE_LEARNING
+    trav::app::addTrainCommand(app, run);
+    trav::app::addRunCommand(app, run);
+#endif
     try
     {
         app.parse(argc, argv);

@@ -2,4 +2,6 @@
 if(NOT TARGET trav_online)
   return()
 endif()
-trav_add_test(trav_online_tests SOURCES PrototypeBankTest.cpp OdomMapProjectionTest.cpp LIBS trav::online)
+trav_add_test(trav_online_tests
+  SOURCES PrototypeBankTest.cpp OdomMapProjectionTest.cpp CostLayerTest.cpp
+  LIBS trav::online trav::plugin trav::sim)

@@ -1,0 +1,307 @@
+#include "LiveRun.h"
+
+#include "MapRendering.h"
+#include "PlanningJob.h"
+
+#include "trav/core/Error.h"
+#include "trav/drive/Drive.h"
+#include "trav/eval/PredictionImage.h"
+#include "trav/io/AtomicFile.h"
+#include "trav/io/CostmapExport.h"
+#include "trav/learning/TraversabilityModel.h"
+#include "trav/plugin/CostLayer.h"
+
+#include <nlohmann/json.hpp>
+#include <opencv2/imgproc.hpp>
+
+#include <algorithm>
+#include <cmath>
+#include <filesystem>
+#include <sstream>
+
+namespace trav::app
+{
+    namespace
+    {
+        namespace fs = std::filesystem;
+        constexpr int kTile = 300;  ///< [px] preview tile edge
+
+        double percentile(std::vector<double> values, double fraction)
+        {
+            if (values.empty())
+                return 0.0;
+            std::sort(values.begin(), values.end());
+            const std::size_t index = static_cast<std::size_t>(std::ceil(fraction * values.size())) - 1;
+            return values[std::min(index, values.size() - 1)];
+        }
+
+        void prepareOutput(const std::string &out)
+        {
+            std::error_code error;
+            if (fs::exists(out, error) && !(fs::is_directory(out, error) && fs::is_empty(out, error)))
+                throw InputError(out + ": output folder exists and is not empty (choose another)");
+            fs::create_directories(fs::path(out) / "traversability", error);
+            fs::create_directories(fs::path(out) / "cost", error);
+            if (error)
+                throw InputError(out + ": cannot create the output folder: " + error.message());
+        }
+
+        /// nav2 costs of the frame in the BEV layout: 0..252 from T, 254 lethal, 255 unobserved.
+        cv::Mat nav2Costs(const online::CostLayerFrame &frame)
+        {
+            cv::Mat costs(frame.observed.size(), CV_8UC1, cv::Scalar(io::nav2_cost::kUnknown));
+            for (int row = 0; row < costs.rows; ++row)
+                for (int col = 0; col < costs.cols; ++col)
+                {
+                    if (frame.observed.at<std::uint8_t>(row, col) == 0)
+                        continue;
+                    costs.at<std::uint8_t>(row, col) = frame.lethal.at<std::uint8_t>(row, col) != 0
+                                                           ? io::nav2_cost::kLethal
+                                                           : io::traversabilityCost(frame.traversability.at<float>(row, col));
+                }
+            return costs;
+        }
+
+        cv::Mat colourTraversability(const online::CostLayerFrame &frame)
+        {
+            cv::Mat colour(frame.observed.size(), CV_8UC3, cv::Scalar(0, 0, 0));
+            for (int row = 0; row < colour.rows; ++row)
+                for (int col = 0; col < colour.cols; ++col)
+                    if (frame.observed.at<std::uint8_t>(row, col) != 0)
+                    {
+                        const cv::Scalar c = frame.lethal.at<std::uint8_t>(row, col) != 0
+                                                 ? cv::Scalar(255, 0, 255)
+                                                 : traversabilityColour(frame.traversability.at<float>(row, col));
+                        colour.at<cv::Vec3b>(row, col) = cv::Vec3b(static_cast<std::uint8_t>(c[0]),
+                                                                   static_cast<std::uint8_t>(c[1]),
+                                                                   static_cast<std::uint8_t>(c[2]));
+                    }
+            return colour;
+        }
+
+        cv::Mat colourTruth(const cv::Mat &truth)
+        {
+            cv::Mat colour(truth.size(), CV_8UC3, cv::Scalar(128, 128, 128));
+            colour.setTo(cv::Scalar(60, 180, 60), truth == 255);
+            colour.setTo(cv::Scalar(50, 50, 220), truth == 0);
+            return colour;
+        }
+
+        cv::Mat tile(const cv::Mat &image, const std::string &caption)
+        {
+            cv::Mat resized;
+            if (image.empty())
+                resized = cv::Mat(kTile, kTile, CV_8UC3, cv::Scalar(40, 40, 40));
+            else
+                cv::resize(image, resized, cv::Size(kTile, kTile), 0, 0, cv::INTER_NEAREST);
+            cv::putText(resized, caption, {6, 18}, cv::FONT_HERSHEY_SIMPLEX, 0.45, cv::Scalar(0, 0, 0), 3, cv::LINE_AA);
+            cv::putText(resized, caption, {6, 18}, cv::FONT_HERSHEY_SIMPLEX, 0.45, cv::Scalar(255, 255, 255), 1,
+                        cv::LINE_AA);
+            return resized;
+        }
+
+        std::vector<std::size_t> evenlySpaced(std::size_t count, std::size_t rows)
+        {
+            rows = std::max<std::size_t>(1, std::min(rows, count));
+            std::vector<std::size_t> chosen;
+            for (std::size_t i = 0; i < rows && count > 0; ++i)
+                chosen.push_back(rows == 1 ? count / 2 : i * (count - 1) / (rows - 1));
+            return chosen;
+        }
+
+        curves::Pose2D planarPose(const Eigen::Isometry3d &T)
+        {
+            const Eigen::Vector3d forward = T.linear().col(0);
+            return {T.translation().x(), T.translation().y(), std::atan2(forward.y(), forward.x())};
+        }
+
+        online::PrototypeBank initialBank(const LiveRunOptions &options, int dimension)
+        {
+            online::PrototypeBankOptions bank_options = options.layer.prototypes;
+            bank_options.mode = options.mode;
+            std::string path = options.bank;
+            if (path.empty() && options.mode == online::PrototypeMode::Fixed)
+            {
+                path = (fs::path(options.model) / "prototypes.json").string();
+                if (!fs::exists(path))
+                    throw InputError(path + ": fixed prototypes need the training set's bank (written by trav train) "
+                                            "or --bank FILE");
+            }
+            online::PrototypeBank bank = path.empty() ? online::PrototypeBank(dimension, bank_options)
+                                                      : online::PrototypeBank::load(path, bank_options);
+            if (bank.dimension() != dimension)
+                throw InputError(path + ": prototypes of dimension " + std::to_string(bank.dimension()) +
+                                 ", the model's features have " + std::to_string(dimension));
+            return bank;
+        }
+    }  // namespace
+
+    plugin::PlanningOptions LiveRunOptions::defaultLivePlanning()
+    {
+        plugin::PlanningOptions planning;
+        planning.space = plugin::SpaceType::ReedsShepp;
+        planning.unknown_policy = plugin::UnknownPolicy::AllowAtCost;
+        return planning;
+    }
+
+    std::string LiveRunOptions::validate() const
+    {
+        if (drive.empty() || model.empty() || out.empty())
+            return "drive, model and out are required";
+        if (preview_frames == 0)
+            return "preview_frames: must be >= 1";
+        if (!(plan_time > 0.0))
+            return "plan_time: must be > 0 [s]";
+        if (goal && !goal->allFinite())
+            return "goal: must be finite";
+        if (std::string problem = layer.validate(); !problem.empty())
+            return "layer." + problem;
+        return planning.validate();
+    }
+
+    LiveRunSummary runLiveDrive(const LiveRunOptions &options, const FrameDone &progress)
+    {
+        throwIfInvalid(options, "trav run");
+        const drive::Drive drive = drive::Drive::open(options.drive);
+        learning::InferenceOptions inference;
+        inference.device = options.device;
+        learning::TraversabilityModel model = learning::TraversabilityModel::load(options.model, inference);
+        online::CostLayerOptions layer_options = options.layer;
+        layer_options.bev.rows = model.config().bev_rows;
+        layer_options.bev.cols = model.config().bev_cols;
+        layer_options.bev.resolution = model.config().resolution;
+        online::PrototypeBank bank = initialBank(options, model.config().feature_dim);
+        prepareOutput(options.out);
+
+        plugin::CostLayer layer;
+        online::TraversabilityCostLayer costs(drive.spec(), std::move(model), layer_options, std::move(bank),
+                                              [&layer](std::shared_ptr<const TraversabilityMap> map, double stamp) {
+                                                  layer.publish(std::move(map), stamp);
+                                              });
+        const std::vector<std::size_t> preview = evenlySpaced(drive.frames().size(), options.preview_frames);
+        std::vector<cv::Mat> preview_rows;
+        std::ostringstream plans_csv;
+        plans_csv << "stem,solved,exact,cost,length_m,time_s,note\n";
+        const std::vector<std::string> stages = {"bev", "inference", "prototypes", "traversability", "obstacles",
+                                                 "publish", "end_to_end"};
+        std::vector<std::vector<double>> stage_ms(stages.size());
+        LiveRunSummary summary;
+        nlohmann::json notes = nlohmann::json::array();
+
+        for (std::size_t index = 0; index < drive.frames().size(); ++index)
+        {
+            const drive::Frame &frame = drive.frames()[index];
+            online::LiveFrame live;
+            live.stamp = frame.stamp;
+            live.sweep = drive.loadSweep(frame);
+            for (const auto &[camera, file] : frame.camera_files)
+                live.images.emplace(camera, drive.loadImage(frame, camera));
+            live.T_odom_vehicle = drive.poses().poseAt(frame.stamp);
+            const online::CostLayerFrame result = costs.update(live);
+
+            const fs::path out(options.out);
+            eval::writeTraversabilityPng((out / "traversability" / (frame.stem + ".png")).string(), result.traversability,
+                                         result.observed);
+            writePngAtomically((out / "cost" / (frame.stem + ".png")).string(), nav2Costs(result));
+            const online::CostLayerTimings &t = result.timings;
+            const double values[] = {t.bev_ms, t.inference_ms, t.prototypes_ms, t.traversability_ms,
+                                     t.obstacles_ms, t.publish_ms, t.total_ms};
+            for (std::size_t s = 0; s < stages.size(); ++s)
+                stage_ms[s].push_back(values[s]);
+            summary.prototypes.push_back(result.prototypes);
+            summary.published += result.published ? 1 : 0;
+            for (const std::string &note : result.notes)
+                notes.push_back(frame.stem + ": " + note);
+
+            std::vector<curves::Pose2D> path;
+            if (options.goal && result.published)
+            {
+                ++summary.plans_tried;
+                const curves::Pose2D start = planarPose(*live.T_odom_vehicle);
+                PlanRequest request;
+                request.start = start;
+                request.goal = {options.goal->x(), options.goal->y(),
+                                std::atan2(options.goal->y() - start.y, options.goal->x() - start.x)};
+                request.planner = "hybrid_astar";
+                request.options = options.planning;
+                request.time_limit = options.plan_time;
+                try
+                {
+                    PlanningJob job(layer.latest()->map, options.planning);
+                    const PlanResult plan = job.solve(request);
+                    summary.plans_solved += plan.solved ? 1 : 0;
+                    path = plan.densified;
+                    plans_csv << frame.stem << ',' << plan.solved << ',' << plan.exact << ',' << plan.cost << ','
+                              << plan.length_m << ',' << plan.time_s << ",\n";
+                }
+                catch (const InputError &e)  // start or goal off the live map or blocked: this frame has no plan
+                {
+                    std::string reason = e.what();
+                    std::replace(reason.begin(), reason.end(), ',', ';');
+                    plans_csv << frame.stem << ",0,0,,,," << reason << "\n";
+                }
+            }
+
+            if (std::find(preview.begin(), preview.end(), index) != preview.end())
+            {
+                std::vector<cv::Mat> tiles{tile(result.bev_rgb, "BEV " + frame.stem),
+                                           tile(colourTraversability(result), "traversability")};
+                tiles.push_back(drive.spec().gt ? tile(colourTruth(drive.loadGroundTruth(frame)), "ground truth")
+                                                : tile(cv::Mat(), "no ground truth"));
+                if (result.published)
+                {
+                    MapCanvas canvas(*layer.latest()->map, kTile);
+                    if (!path.empty())
+                        canvas.drawPath(path, cv::Scalar(255, 80, 0), 2);
+                    tiles.push_back(tile(canvas.image(), options.goal ? "odom map + plan" : "odom map"));
+                }
+                else
+                    tiles.push_back(tile(cv::Mat(), "no map (no pose)"));
+                cv::Mat row;
+                cv::hconcat(tiles, row);
+                preview_rows.push_back(row);
+            }
+            ++summary.frames;
+            if (progress)
+                progress(index + 1, drive.frames().size(), result);
+        }
+
+        double total_ms = 0.0;
+        for (const double ms : stage_ms.back())
+            total_ms += ms;
+        summary.frames_per_second = total_ms > 0.0 ? 1000.0 * summary.frames / total_ms : 0.0;
+        nlohmann::ordered_json timings;
+        for (std::size_t s = 0; s < stages.size(); ++s)
+        {
+            StageTiming timing{stages[s], percentile(stage_ms[s], 0.5), percentile(stage_ms[s], 0.95)};
+            summary.timings.push_back(timing);
+            timings[stages[s]] = {{"p50_ms", timing.p50_ms}, {"p95_ms", timing.p95_ms}};
+        }
+
+        const fs::path out(options.out);
+        costs.prototypes().save((out / "prototypes.json").string());
+        if (!preview_rows.empty())
+        {
+            cv::Mat montage;
+            cv::vconcat(preview_rows, montage);
+            writePngAtomically((out / "preview.png").string(), montage);
+        }
+        if (options.goal)
+            io::writeTextFileAtomically((out / "plans.csv").string(), plans_csv.str());
+        nlohmann::ordered_json run;
+        run["drive"] = drive.folder();
+        run["method"] = options.method.empty() ? "trav-" + std::string(online::toString(options.mode)) : options.method;
+        run["frames"] = summary.frames;
+        run["model"] = options.model;
+        run["device"] = options.device;
+        run["published"] = summary.published;
+        run["timings"] = timings;
+        run["frames_per_second"] = summary.frames_per_second;
+        run["prototypes"] = summary.prototypes;
+        if (options.goal)
+            run["plans"] = {{"tried", summary.plans_tried}, {"solved", summary.plans_solved}};
+        run["notes"] = notes;
+        io::writeTextFileAtomically((out / "run.json").string(), run.dump(2) + "\n");
+        return summary;
+    }
+}  // namespace trav::app

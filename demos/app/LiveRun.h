@@ -1,0 +1,72 @@
+#pragma once
+/// \file
+/// \brief `trav run`: a recorded drive through the live cost layer (section III-D), frame by frame as a
+/// vehicle would deliver it, with the prediction files of trav-drive/1, per-stage timings, and optional
+/// replanning with Hybrid-A* on every published map.
+
+#include "trav/online/PrototypeBank.h"
+#include "trav/online/TraversabilityCostLayer.h"
+#include "trav/plugin/PlanningOptions.h"
+
+#include <Eigen/Core>
+
+#include <cstddef>
+#include <functional>
+#include <optional>
+#include <string>
+#include <vector>
+
+namespace trav::app
+{
+    /// \brief What `trav run` does.
+    struct LiveRunOptions
+    {
+        std::string drive;  ///< trav-drive/1 folder
+        std::string model;  ///< `trav train` output folder
+        std::string out;    ///< output folder (created; must be empty or absent)
+        std::string device = "cpu";
+        online::PrototypeMode mode = online::PrototypeMode::Adaptive;
+        /// \brief The bank to start from; empty: a fresh queue (Adaptive) or `<model>/prototypes.json`
+        /// (Fixed: the training set's prototypes).
+        std::string bank;
+        std::string method;  ///< run.json's `method`; empty: "trav-<mode>"
+        online::CostLayerOptions layer;
+        /// \brief Replan to this odom-frame goal [m] every frame (heading: from the vehicle towards it).
+        std::optional<Eigen::Vector2d> goal;
+        plugin::PlanningOptions planning = defaultLivePlanning();
+        double plan_time = 0.5;          ///< Hybrid-A* time limit per frame [s]
+        std::size_t preview_frames = 4;  ///< rows of preview.png, >= 1
+        /// \brief Live planning: unobserved cells (the LiDAR's blind zone under the vehicle) are allowed at a cost.
+        static plugin::PlanningOptions defaultLivePlanning();
+        std::string validate() const;
+    };
+
+    /// \brief p50 / p95 of one stage [ms].
+    struct StageTiming
+    {
+        std::string stage;
+        double p50_ms = 0.0;
+        double p95_ms = 0.0;
+    };
+
+    /// \brief What came out.
+    struct LiveRunSummary
+    {
+        std::size_t frames = 0;
+        std::size_t published = 0;
+        std::size_t plans_solved = 0;
+        std::size_t plans_tried = 0;
+        std::vector<StageTiming> timings;   ///< per stage and "end_to_end"
+        double frames_per_second = 0.0;     ///< frames / sum of end-to-end times
+        std::vector<std::size_t> prototypes;  ///< the queue size after each frame
+    };
+
+    using FrameDone = std::function<void(std::size_t done, std::size_t total, const online::CostLayerFrame &frame)>;
+
+    /// \brief Runs the drive and writes `out/traversability/<stem>.png` (0..254 = round(254 T), 255
+    /// unobserved), `out/cost/<stem>.png` (nav2 costs in the BEV layout: 0..252, 254 lethal, 255 unknown),
+    /// `out/run.json` (last), `out/preview.png`, `out/prototypes.json` (the final bank) and, with a goal,
+    /// `out/plans.csv`. \throws InputError for bad options or input (nothing is written before they are
+    /// checked).
+    LiveRunSummary runLiveDrive(const LiveRunOptions &options, const FrameDone &progress = {});
+}  // namespace trav::app

@@ -1,0 +1,76 @@
+// trav run: a drive through the live traversability cost layer (section III-D), writing predictions in the
+// trav-drive/1 format, per-stage timings, and optionally replanning with Hybrid-A* every frame.
+#include "../app/CliSupport.h"
+#include "../app/LiveRun.h"
+#include "Commands.h"
+
+#include "trav/core/Error.h"
+
+#include <cstdio>
+#include <iostream>
+#include <memory>
+
+namespace trav::app
+{
+    namespace
+    {
+        struct RunCli
+        {
+            LiveRunOptions options;
+            std::string prototypes = "adaptive";
+            std::string plan;
+        };
+
+        int runLive(RunCli cli)
+        {
+            cli.options.mode = online::parsePrototypeMode(cli.prototypes);
+            if (!cli.plan.empty())
+            {
+                const std::vector<double> goal = parseNumberList(cli.plan, 2, "--plan");
+                cli.options.goal = Eigen::Vector2d(goal[0], goal[1]);
+            }
+            std::unique_ptr<ProgressBar> bar;
+            const LiveRunSummary summary =
+                runLiveDrive(cli.options, [&](std::size_t done, std::size_t total, const online::CostLayerFrame &frame) {
+                    if (!bar)
+                        bar = std::make_unique<ProgressBar>("live run", total);
+                    char note[96];
+                    std::snprintf(note, sizeof note, "%.0f ms, %zu prototypes", frame.timings.total_ms, frame.prototypes);
+                    bar->advance(1, note);
+                });
+            if (bar)
+                bar->finish();
+            std::printf("trav run: %zu frames, %zu maps published, %.1f frames/s\n", summary.frames, summary.published,
+                        summary.frames_per_second);
+            for (const StageTiming &timing : summary.timings)
+                std::printf("  %-15s p50 %7.1f ms   p95 %7.1f ms\n", timing.stage.c_str(), timing.p50_ms, timing.p95_ms);
+            if (cli.options.goal)
+                std::printf("  plans: %zu of %zu frames solved\n", summary.plans_solved, summary.plans_tried);
+            std::printf("  prototypes at the end: %zu; outputs in %s\n",
+                        summary.prototypes.empty() ? 0 : summary.prototypes.back(), cli.options.out.c_str());
+            return kExitSuccess;
+        }
+    }  // namespace
+
+    void addRunCommand(CLI::App &app, CommandRunner &run)
+    {
+        auto cli = std::make_shared<RunCli>();
+        CLI::App *command = app.add_subcommand(
+            "run", "run a drive through the live cost layer (BEV, network, prototypes) and write its predictions");
+        command->add_option("--drive", cli->options.drive, "trav-drive/1 drive folder")->required();
+        command->add_option("--model", cli->options.model, "model folder (trav train --out)")->required();
+        command->add_option("--out", cli->options.out, "output folder (must not exist or be empty)")->required();
+        command->add_option("--prototypes", cli->prototypes,
+                            "adaptive (learn while driving) or fixed (the training set's, never updated)")
+            ->capture_default_str();
+        command->add_option("--bank", cli->options.bank, "start from this prototype bank (prototypes.json)");
+        command->add_option("--device", cli->options.device, "cpu, cuda or cuda:N")->capture_default_str();
+        command->add_option("--plan", cli->plan, "replan with Hybrid-A* to this odom goal x,y [m] every frame");
+        command->add_option("--plan-time", cli->options.plan_time, "Hybrid-A* time limit per frame [s]")
+            ->capture_default_str();
+        command->add_option("--method", cli->options.method, "method name in run.json (default trav-<prototypes>)");
+        command->add_option("--preview-frames", cli->options.preview_frames, "rows of preview.png")
+            ->capture_default_str();
+        command->callback([cli, &run] { run = [cli] { return runLive(*cli); }; });
+    }
+}  // namespace trav::app

@@ -1,0 +1,152 @@
+#pragma once
+/// \file
+/// \brief The live traversability cost layer (the method paper, section III-D): per frame, fuse the sweep
+/// into the BEV, run the network, feed the features under the wheels of the current and past poses to the
+/// prototype queue, score every pixel by its similarity to the queue, override sure LiDAR obstacles, and
+/// publish the result as an odom-frame map for the planners.
+
+#include "trav/bev/BevOptions.h"
+#include "trav/bev/BevPipeline.h"
+#include "trav/core/TraversabilityMap.h"
+#include "trav/drive/DriveSpec.h"
+#include "trav/drive/PointCloud.h"
+#include "trav/labels/ObstacleDetector.h"
+#include "trav/labels/WheelTrackLabeller.h"
+#include "trav/learning/TraversabilityModel.h"
+#include "trav/online/OdomMapProjection.h"
+#include "trav/online/PrototypeBank.h"
+
+#include <Eigen/Geometry>
+#include <opencv2/core.hpp>
+
+#include <cstddef>
+#include <functional>
+#include <map>
+#include <memory>
+#include <optional>
+#include <random>
+#include <string>
+#include <vector>
+
+namespace trav::online
+{
+    /// \brief The documented, monotone rule from cosine similarity s in [-1, 1] to traversability T in [0, 1]:
+    /// T = clamp((s - zero_at) / (one_at - zero_at), 0, 1). The defaults (0, 1) read "orthogonal or opposite
+    /// to everything driven on" as 0 and "equal to a prototype" as 1.
+    struct SimilarityMapping
+    {
+        double zero_at = 0.0;  ///< similarity mapped to T = 0, in [-1, one_at)
+        double one_at = 1.0;   ///< similarity mapped to T = 1, in (zero_at, 1]
+        std::string validate() const;
+        float operator()(float similarity) const;
+    };
+
+    /// \brief Everything the cost layer does, with the paper's values.
+    struct CostLayerOptions
+    {
+        bev::BevOptions bev;
+        PrototypeBankOptions prototypes;
+        SimilarityMapping mapping;
+        /// \brief Wheel tracks of the current and past poses only (future_* are forced to 0: this runs live).
+        labels::WheelTrackOptions wheels;
+        /// \brief The most wheel-track pixels fed to the prototype queue per frame (a random subset,
+        /// seeded), > 0: bounds the per-frame cost.
+        std::size_t max_wheel_samples = 256;
+        unsigned seed = 1;  ///< for the subset above
+        /// \brief Sure LiDAR obstacles of the current frame override T to 0 (and mark the map lethal).
+        bool obstacle_override = true;
+        labels::ObstacleOptions obstacles;
+        OdomMapOptions map;
+        /// \brief Poses kept for the wheel tracks [s] beyond wheels.past_seconds (older ones are dropped).
+        double pose_history_margin = 1.0;
+        std::string validate() const;
+    };
+
+    /// \brief One frame as a vehicle delivers it.
+    struct LiveFrame
+    {
+        double stamp = 0.0;                            ///< [s]
+        drive::PointCloud sweep;                       ///< in the LiDAR frame; may be empty
+        std::map<std::string, cv::Mat> images;         ///< camera name -> BGR image; cameras may be missing
+        std::optional<Eigen::Isometry3d> T_odom_vehicle;  ///< the pose at `stamp`, if odometry has one
+    };
+
+    /// \brief Wall-clock time of each stage of update() [ms].
+    struct CostLayerTimings
+    {
+        double bev_ms = 0.0;           ///< colour + fuse + rasterise
+        double inference_ms = 0.0;     ///< the network
+        double prototypes_ms = 0.0;    ///< wheel tracks + sampling + CRP update
+        double traversability_ms = 0.0;  ///< similarity to the queue + mapping
+        double obstacles_ms = 0.0;     ///< the LiDAR obstacle override
+        double publish_ms = 0.0;       ///< projection to the odom map + publication
+        double total_ms = 0.0;
+    };
+
+    /// \brief What update() did, and the frame's traversability in the BEV layout.
+    struct CostLayerFrame
+    {
+        cv::Mat bev_rgb;         ///< CV_8UC3 BEV layout: the BEV's colour (for pictures)
+        cv::Mat traversability;  ///< CV_32F BEV layout: T in [0, 1] where observed, 0 elsewhere
+        cv::Mat observed;        ///< CV_8UC1: 255 observed
+        cv::Mat lethal;          ///< CV_8UC1: 255 where a sure obstacle overrode T
+        cv::Mat wheel_cells;     ///< CV_8UC1: 255 under the wheel tracks used this frame
+        std::size_t prototypes = 0;     ///< queue size after the update
+        PrototypeUpdate update;         ///< what the queue did
+        bool has_pose = false;
+        bool has_points = false;
+        bool has_colour = false;
+        bool published = false;         ///< a map was published (needs a pose)
+        std::vector<std::string> notes;  ///< why something was skipped ("no pose: ...")
+        CostLayerTimings timings;
+    };
+
+    /// \brief Where maps go: e.g. `[&](auto map, double stamp) { layer.publish(map, stamp); }` with a
+    /// trav::plugin::CostLayer, whose snapshots the planners' objective and validity checker read.
+    using MapPublisher = std::function<void(std::shared_ptr<const TraversabilityMap> map, double stamp)>;
+
+    /// \brief The live pipeline of one vehicle. update() is called from one thread (it may be another
+    /// thread than the planners': they only see published, immutable snapshots).
+    class TraversabilityCostLayer
+    {
+    public:
+        /// \param rig the vehicle, LiDAR mounting and cameras (a drive's drive.yaml, or a live vehicle's)
+        /// \param bank the prototype queue to start from (empty for a fresh drive; a saved bank to continue)
+        /// \throws InputError for invalid options, a model whose BEV does not match options.bev, or a bank of
+        /// another feature dimension.
+        TraversabilityCostLayer(const drive::DriveSpec &rig, learning::TraversabilityModel model,
+                                const CostLayerOptions &options, PrototypeBank bank, MapPublisher publish = {});
+
+        /// \brief Processes one frame (see the file comment). A frame without a pose is rasterised alone and
+        /// scored, but neither updates the queue nor publishes; one without points or images is handled
+        /// (nothing observed / no colour) and noted.
+        /// \throws InputError when an image has the wrong size or names an unknown camera.
+        CostLayerFrame update(const LiveFrame &frame);
+
+        const PrototypeBank &prototypes() const
+        {
+            return bank_;
+        }
+        const CostLayerOptions &options() const
+        {
+            return options_;
+        }
+
+    private:
+        at::Tensor sampleWheelFeatures(const at::Tensor &pixels, const cv::Mat &wheel_cells);
+        void rememberPose(double stamp, const Eigen::Isometry3d &T_odom_vehicle);
+
+        CostLayerOptions options_;
+        drive::VehicleGeometry vehicle_;
+        Eigen::Isometry3d T_vehicle_lidar_;
+        bev::BevPipeline pipeline_;
+        learning::TraversabilityModel model_;
+        PrototypeBank bank_;
+        labels::WheelTrackLabeller wheels_;
+        labels::ObstacleDetector obstacles_;
+        MapPublisher publish_;
+        std::vector<double> history_stamps_;
+        std::vector<Eigen::Isometry3d> history_poses_;
+        std::mt19937 random_;
+    };
+}  // namespace trav::online

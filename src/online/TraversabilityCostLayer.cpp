@@ -1,0 +1,230 @@
+#include "trav/online/TraversabilityCostLayer.h"
+
+#include "trav/bev/BevImage.h"
+#include "trav/core/Error.h"
+#include "trav/drive/PoseTrack.h"
+#include "trav/labels/LabelGenerator.h"
+#include "trav/labels/LabelGrid.h"
+
+#include <ATen/ATen.h>
+#include <c10/core/InferenceMode.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <numeric>
+
+namespace trav::online
+{
+    namespace
+    {
+        using Clock = std::chrono::steady_clock;
+
+        double millisecondsSince(Clock::time_point start)
+        {
+            return std::chrono::duration<double, std::milli>(Clock::now() - start).count();
+        }
+
+        labels::WheelTrackOptions pastOnly(labels::WheelTrackOptions wheels)
+        {
+            wheels.future_seconds = 0.0;
+            wheels.future_distance = 0.0;
+            return wheels;
+        }
+
+        const CostLayerOptions &validated(const CostLayerOptions &options)
+        {
+            throwIfInvalid(options, "cost layer");
+            return options;
+        }
+
+        bev::BevChannels bevChannelsOf(learning::InputChannels channels)
+        {
+            return channels == learning::InputChannels::Rgb ? bev::BevChannels::Rgb : bev::BevChannels::RgbAndGeometry;
+        }
+
+        /// The BEV as the network's [C, H, W] input, exactly as training read it (bev::toNetworkInput).
+        at::Tensor networkInput(const bev::BevImage &image, learning::InputChannels channels)
+        {
+            bev::BevTensor tensor = bev::toNetworkInput(image, bevChannelsOf(channels));
+            return at::from_blob(tensor.values.data(), {tensor.channels, tensor.rows, tensor.cols}, at::kFloat).clone();
+        }
+    }  // namespace
+
+    std::string SimilarityMapping::validate() const
+    {
+        if (!(zero_at >= -1.0 && zero_at < one_at && one_at <= 1.0))
+            return "mapping: need -1 <= zero_at < one_at <= 1 (got zero_at " + std::to_string(zero_at) + ", one_at " +
+                   std::to_string(one_at) + ")";
+        return {};
+    }
+
+    float SimilarityMapping::operator()(float similarity) const
+    {
+        const double t = (similarity - zero_at) / (one_at - zero_at);
+        return static_cast<float>(std::clamp(t, 0.0, 1.0));
+    }
+
+    std::string CostLayerOptions::validate() const
+    {
+        if (std::string problem = bev.validate(); !problem.empty())
+            return "bev." + problem;
+        if (bev.rows != bev.cols)
+            return "bev: the wheel tracks and obstacles need a square BEV";
+        if (std::string problem = prototypes.validate(); !problem.empty())
+            return "prototypes." + problem;
+        if (std::string problem = mapping.validate(); !problem.empty())
+            return problem;
+        if (std::string problem = wheels.validate(); !problem.empty())
+            return "wheels." + problem;
+        if (max_wheel_samples == 0)
+            return "max_wheel_samples: must be > 0";
+        if (std::string problem = obstacles.validate(); !problem.empty())
+            return "obstacles." + problem;
+        if (std::string problem = map.validate(); !problem.empty())
+            return "map." + problem;
+        if (!(pose_history_margin >= 0.0))
+            return "pose_history_margin: must be >= 0 [s]";
+        return {};
+    }
+
+    TraversabilityCostLayer::TraversabilityCostLayer(const drive::DriveSpec &rig, learning::TraversabilityModel model,
+                                                     const CostLayerOptions &options, PrototypeBank bank,
+                                                     MapPublisher publish)
+        : options_(validated(options)), vehicle_(rig.vehicle), T_vehicle_lidar_(rig.lidar.T_vehicle_lidar),
+          pipeline_(rig, options.bev), model_(std::move(model)), bank_(std::move(bank)),
+          wheels_(rig.vehicle, pastOnly(options.wheels), labels::LabelGrid(options.bev.rows, options.bev.resolution)),
+          obstacles_(options.obstacles, labels::LabelGrid(options.bev.rows, options.bev.resolution)),
+          publish_(std::move(publish)), random_(options.seed)
+    {
+        model_.requireBev(options.bev.rows, options.bev.cols, options.bev.resolution, model_.config().channels);
+        if (bank_.dimension() != model_.config().feature_dim)
+            throw InputError("cost layer: the prototype bank has " + std::to_string(bank_.dimension()) +
+                             "-dimensional prototypes, the model " + std::to_string(model_.config().feature_dim) +
+                             "-dimensional features");
+    }
+
+    void TraversabilityCostLayer::rememberPose(double stamp, const Eigen::Isometry3d &T_odom_vehicle)
+    {
+        if (!history_stamps_.empty() && stamp <= history_stamps_.back())
+            return;  // a repeated or older stamp adds nothing to the past track
+        history_stamps_.push_back(stamp);
+        history_poses_.push_back(T_odom_vehicle);
+        const double oldest = stamp - options_.wheels.past_seconds - options_.pose_history_margin;
+        const auto keep = std::lower_bound(history_stamps_.begin(), history_stamps_.end(), oldest);
+        const auto dropped = keep - history_stamps_.begin();
+        history_stamps_.erase(history_stamps_.begin(), keep);
+        history_poses_.erase(history_poses_.begin(), history_poses_.begin() + dropped);
+    }
+
+    at::Tensor TraversabilityCostLayer::sampleWheelFeatures(const at::Tensor &pixels, const cv::Mat &wheel_cells)
+    {
+        std::vector<std::int64_t> indices;
+        for (int row = 0; row < wheel_cells.rows; ++row)
+        {
+            const auto *cell = wheel_cells.ptr<std::uint8_t>(row);
+            for (int col = 0; col < wheel_cells.cols; ++col)
+                if (cell[col] != 0)
+                    indices.push_back(static_cast<std::int64_t>(row) * wheel_cells.cols + col);
+        }
+        if (indices.size() > options_.max_wheel_samples)
+        {
+            std::shuffle(indices.begin(), indices.end(), random_);
+            indices.resize(options_.max_wheel_samples);
+            std::sort(indices.begin(), indices.end());  // feed the CRP in image order, as drawn
+        }
+        const at::Tensor index = at::tensor(indices, at::kLong).to(pixels.device());
+        return pixels.index_select(0, index);
+    }
+
+    CostLayerFrame TraversabilityCostLayer::update(const LiveFrame &frame)
+    {
+        const Clock::time_point start = Clock::now();
+        CostLayerFrame result;
+        result.has_pose = frame.T_odom_vehicle.has_value();
+        result.has_points = !frame.sweep.xyz.empty();
+
+        // Section III-A: the BEV of the fused sweeps.
+        Clock::time_point stage = Clock::now();
+        const bev::BevImage image = pipeline_.process(frame.sweep, frame.images, frame.T_odom_vehicle, frame.stamp);
+        result.observed = image.observed.clone();
+        result.bev_rgb = image.rgb.clone();
+        result.has_colour = image.info.has_colour;
+        if (!result.has_points)
+            result.notes.push_back("no points: nothing observed this frame");
+        if (frame.images.empty())
+            result.notes.push_back("no camera image: the BEV has the colour of earlier frames only");
+        result.timings.bev_ms = millisecondsSince(stage);
+
+        // Section III-C: per-pixel features [H W, D].
+        stage = Clock::now();
+        const c10::InferenceMode inference;
+        const at::Tensor features = model_.features(networkInput(image, model_.config().channels));
+        const std::int64_t dimension = features.size(0);
+        const at::Tensor pixels = features.reshape({dimension, -1}).t().contiguous();
+        result.timings.inference_ms = millisecondsSince(stage);
+
+        // Section III-D: the queue learns from what the wheels touch now and touched before.
+        stage = Clock::now();
+        result.wheel_cells = cv::Mat::zeros(image.observed.size(), CV_8UC1);
+        if (frame.T_odom_vehicle)
+        {
+            rememberPose(frame.stamp, *frame.T_odom_vehicle);
+            const drive::PoseTrack past(history_stamps_, history_poses_);
+            result.wheel_cells = wheels_.label(past, frame.stamp, image.observed).traversable;
+            if (cv::countNonZero(result.wheel_cells) > 0)
+                result.update = bank_.observe(sampleWheelFeatures(pixels, result.wheel_cells));
+        }
+        else
+            result.notes.push_back("no pose: the prototype queue is not updated and no map is published");
+        result.prototypes = bank_.size();
+        result.timings.prototypes_ms = millisecondsSince(stage);
+
+        // T: similarity to the queue, mapped to [0, 1]; unobserved cells 0 (and unknown in the map).
+        stage = Clock::now();
+        result.traversability = cv::Mat::zeros(image.observed.size(), CV_32F);
+        if (!bank_.empty())
+        {
+            const at::Tensor similarity = bank_.similarity(pixels).to(at::kCPU, at::kFloat).contiguous();
+            const float *s = similarity.data_ptr<float>();
+            for (int row = 0; row < image.observed.rows; ++row)
+            {
+                const auto *seen = image.observed.ptr<std::uint8_t>(row);
+                auto *t = result.traversability.ptr<float>(row);
+                for (int col = 0; col < image.observed.cols; ++col)
+                    if (seen[col] != 0)
+                        t[col] = options_.mapping(s[static_cast<std::size_t>(row) * image.observed.cols + col]);
+            }
+        }
+        else
+            result.notes.push_back("no prototype yet: every observed cell has T = 0 until the wheels touch observed ground");
+        result.timings.traversability_ms = millisecondsSince(stage);
+
+        // Sure obstacles of this frame win over similarity.
+        stage = Clock::now();
+        result.lethal = cv::Mat::zeros(image.observed.size(), CV_8UC1);
+        // (Only with a pose: the detector accumulates its occupancy map in the odom frame.)
+        if (options_.obstacle_override && result.has_points && frame.T_odom_vehicle)
+        {
+            const std::vector<Eigen::Vector3f> points = labels::pointsInVehicleFrame(frame.sweep.xyz, T_vehicle_lidar_);
+            const labels::ObstacleLabels obstacles =
+                obstacles_.addScan(points, *frame.T_odom_vehicle, T_vehicle_lidar_.translation());
+            obstacles.non_traversable.copyTo(result.lethal, image.observed);
+            result.traversability.setTo(0.0F, result.lethal);
+        }
+        result.timings.obstacles_ms = millisecondsSince(stage);
+
+        stage = Clock::now();
+        if (frame.T_odom_vehicle && publish_)
+        {
+            auto map = std::make_shared<const TraversabilityMap>(projectToOdom(
+                result.traversability, result.observed, result.lethal, image.geometry, *frame.T_odom_vehicle,
+                options_.map));
+            publish_(std::move(map), frame.stamp);
+            result.published = true;
+        }
+        result.timings.publish_ms = millisecondsSince(stage);
+        result.timings.total_ms = millisecondsSince(start);
+        return result;
+    }
+}  // namespace trav::online

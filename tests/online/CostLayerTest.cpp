@@ -1,0 +1,164 @@
+// The live cost layer on a short simulated drive: maps arrive at a plugin::CostLayer, traversability is in
+// [0, 1] and 0 on sure obstacles, the queue grows from the wheel tracks, and frames without a pose, points
+// or camera are handled and reported.
+#include "trav/core/Error.h"
+#include "trav/drive/Drive.h"
+#include "trav/learning/ModelFiles.h"
+#include "trav/online/TraversabilityCostLayer.h"
+#include "trav/plugin/CostLayer.h"
+#include "trav/sim/Simulation.h"
+
+#include "TempDir.h"
+
+#include <gtest/gtest.h>
+#include <torch/torch.h>
+
+#include <memory>
+
+namespace trav::online
+{
+    namespace
+    {
+        constexpr int kCells = 64;  // a small BEV (12.8 m) keeps the test fast
+
+        class CostLayerTest : public ::testing::Test
+        {
+        protected:
+            static void SetUpTestSuite()
+            {
+                folder_ = std::make_unique<test::TempDir>();
+                sim::SimulationOptions options;
+                options.scenario = sim::Scenario::OffroadSummer;
+                options.seed = 5;
+                options.frames = 6;
+                sim::simulateDrive(options, folder_->file("drive"));
+                torch::manual_seed(1);
+                learning::NetworkConfig config;
+                config.base_width = 4;
+                config.feature_dim = 8;
+                config.bev_rows = config.bev_cols = kCells;
+                learning::TraversabilityNet net(config);
+                learning::saveModel(net, folder_->file("model"));
+            }
+            static void TearDownTestSuite()
+            {
+                folder_.reset();
+            }
+            static CostLayerOptions options()
+            {
+                CostLayerOptions options;
+                options.bev.rows = options.bev.cols = kCells;
+                options.map.cells = kCells;
+                return options;
+            }
+            static std::string file(const std::string &name)
+            {
+                return folder_->file(name);
+            }
+            static LiveFrame liveFrame(const drive::Drive &drive, const drive::Frame &frame)
+            {
+                LiveFrame live;
+                live.stamp = frame.stamp;
+                live.sweep = drive.loadSweep(frame);
+                for (const auto &[camera, path] : frame.camera_files)
+                    live.images.emplace(camera, drive.loadImage(frame, camera));
+                live.T_odom_vehicle = drive.poses().poseAt(frame.stamp);
+                return live;
+            }
+
+        private:
+            static std::unique_ptr<test::TempDir> folder_;
+        };
+        std::unique_ptr<test::TempDir> CostLayerTest::folder_;
+
+        TEST_F(CostLayerTest, PublishesMapsTheQueueGrowsAndObstaclesAreZero)
+        {
+            const drive::Drive drive = drive::Drive::open(file("drive"));
+            plugin::CostLayer layer;
+            TraversabilityCostLayer costs(drive.spec(), learning::TraversabilityModel::load(file("model")), options(),
+                                          PrototypeBank(8), [&](std::shared_ptr<const TraversabilityMap> map, double stamp) {
+                                              layer.publish(std::move(map), stamp);
+                                          });
+            CostLayerFrame last;
+            for (const drive::Frame &frame : drive.frames())
+                last = costs.update(liveFrame(drive, frame));
+            ASSERT_NE(layer.latest(), nullptr);
+            EXPECT_EQ(layer.latest()->version, drive.frames().size());
+            EXPECT_DOUBLE_EQ(layer.latest()->stamp, drive.frames().back().stamp);
+            EXPECT_TRUE(last.published);
+            EXPECT_GE(last.prototypes, 1u);
+            EXPECT_GT(cv::countNonZero(last.observed), 100);
+            double low = 0, high = 0;
+            cv::minMaxLoc(last.traversability, &low, &high);
+            EXPECT_GE(low, 0.0);
+            EXPECT_LE(high, 1.0);
+            cv::Mat on_lethal;
+            last.traversability.copyTo(on_lethal, last.lethal);
+            EXPECT_EQ(cv::countNonZero(on_lethal), 0);
+            EXPECT_GT(last.timings.total_ms, 0.0);
+            // The published map is the frame's traversability around the vehicle, in the odom frame.
+            const Eigen::Isometry3d pose = *drive.poses().poseAt(drive.frames().back().stamp);
+            const TraversabilityMap &map = *layer.latest()->map;
+            EXPECT_TRUE(map.geometry().contains(pose.translation().head<2>()));
+        }
+
+        TEST_F(CostLayerTest, FramesWithoutPosePointsOrCameraAreHandledAndReported)
+        {
+            const drive::Drive drive = drive::Drive::open(file("drive"));
+            std::size_t published = 0;
+            TraversabilityCostLayer costs(drive.spec(), learning::TraversabilityModel::load(file("model")), options(),
+                                          PrototypeBank(8), [&](auto, double) { ++published; });
+            LiveFrame frame = liveFrame(drive, drive.frames().front());
+            frame.T_odom_vehicle.reset();
+            CostLayerFrame result = costs.update(frame);
+            EXPECT_FALSE(result.published);
+            EXPECT_FALSE(result.has_pose);
+            ASSERT_FALSE(result.notes.empty());
+            EXPECT_NE(result.notes.back().find("no pose"), std::string::npos);
+
+            frame = liveFrame(drive, drive.frames()[1]);
+            frame.sweep = drive::PointCloud();
+            frame.images.clear();
+            result = costs.update(frame);
+            EXPECT_FALSE(result.has_points);
+            EXPECT_TRUE(result.published);
+            EXPECT_EQ(published, 1u);
+            EXPECT_GE(result.notes.size(), 2u);
+
+            frame = liveFrame(drive, drive.frames()[2]);
+            frame.images.begin()->second = cv::Mat(10, 10, CV_8UC3);
+            EXPECT_THROW(costs.update(frame), InputError);
+        }
+
+        TEST_F(CostLayerTest, RejectsAMismatchedModelOrBank)
+        {
+            const drive::Drive drive = drive::Drive::open(file("drive"));
+            CostLayerOptions standard;  // 300 x 300: the model was trained on 64 x 64
+            EXPECT_THROW(TraversabilityCostLayer(drive.spec(), learning::TraversabilityModel::load(file("model")),
+                                                 standard, PrototypeBank(8)),
+                         InputError);
+            EXPECT_THROW(TraversabilityCostLayer(drive.spec(), learning::TraversabilityModel::load(file("model")),
+                                                 options(), PrototypeBank(5)),
+                         InputError);
+            CostLayerOptions bad = options();
+            bad.mapping.zero_at = 1.0;
+            EXPECT_NE(bad.validate().find("mapping"), std::string::npos);
+        }
+
+        TEST(SimilarityMapping, IsMonotoneAndClamped)
+        {
+            SimilarityMapping mapping;
+            EXPECT_FLOAT_EQ(mapping(-0.5F), 0.0F);
+            EXPECT_FLOAT_EQ(mapping(0.25F), 0.25F);
+            EXPECT_FLOAT_EQ(mapping(1.0F), 1.0F);
+            mapping.zero_at = 0.5;
+            EXPECT_FLOAT_EQ(mapping(0.75F), 0.5F);
+            float previous = -1.0F;
+            for (float s = -1.0F; s <= 1.0F; s += 0.01F)
+            {
+                EXPECT_GE(mapping(s), previous);
+                previous = mapping(s);
+            }
+        }
+    }  // namespace
+}  // namespace trav::online
