@@ -1,13 +1,12 @@
 // The trav command line, end to end: a plan on a small map, and every bad input -> exit code 2, a
 // message naming what is wrong, and no output files.
+#include "CliRunner.h"
 #include "trav/core/TraversabilityMap.h"
 #include "trav/io/RecordedMapIO.h"
 
 #include <nlohmann/json.hpp>
 
 #include <gtest/gtest.h>
-
-#include <sys/wait.h>
 
 #include <cstdio>
 #include <filesystem>
@@ -21,25 +20,11 @@ namespace trav
 
     namespace
     {
-        struct Outcome
-        {
-            int exit_code = -1;
-            std::string output;  // stdout + stderr
-        };
+        using Outcome = trav::test::CliOutcome;
 
         Outcome runCommand(const std::string &arguments)
         {
-            const std::string command = std::string(TRAV_CLI) + " " + arguments + " 2>&1";
-            Outcome outcome;
-            FILE *pipe = popen(command.c_str(), "r");
-            if (pipe == nullptr)
-                return outcome;
-            char buffer[4096];
-            while (std::fgets(buffer, sizeof buffer, pipe) != nullptr)
-                outcome.output += buffer;
-            const int status = pclose(pipe);
-            outcome.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-            return outcome;
+            return trav::test::runTrav(arguments);
         }
 
         // A 40 m x 30 m map (0.2 m cells) with a wall that leaves a gap at the top.

@@ -1,13 +1,12 @@
 // `trav eval` end to end: success writes metrics.json / curves.csv / curves.png and a table; every bad
 // input exits with 2, names the file and writes nothing.
+#include "CliRunner.h"
 #include "EvalTestDrive.h"
 
 #include <nlohmann/json.hpp>
 #include <opencv2/core.hpp>
 
 #include <gtest/gtest.h>
-
-#include <sys/wait.h>
 
 #include <cstdio>
 #include <fstream>
@@ -18,25 +17,11 @@ namespace trav::eval
     {
         namespace fs = std::filesystem;
 
-        struct Outcome
-        {
-            int exit_code = -1;
-            std::string output;  // stdout + stderr
-        };
+        using Outcome = trav::test::CliOutcome;
 
         Outcome runCommand(const std::string &arguments)
         {
-            const std::string command = std::string(TRAV_CLI) + " " + arguments + " 2>&1";
-            Outcome outcome;
-            FILE *pipe = popen(command.c_str(), "r");
-            if (pipe == nullptr)
-                return outcome;
-            char buffer[4096];
-            while (std::fgets(buffer, sizeof buffer, pipe) != nullptr)
-                outcome.output += buffer;
-            const int status = pclose(pipe);
-            outcome.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-            return outcome;
+            return trav::test::runTrav(arguments);
         }
 
         class EvalCliTest : public ::testing::Test
