@@ -6,6 +6,7 @@ add_library(trav_planners
   src/MotionPrimitives.cpp
   src/ObstacleHeuristic.cpp
   src/PlannerRegistry.cpp
+  src/PrimitiveTables.cpp
 )
 add_library(trav::planners ALIAS trav_planners)
 set_target_properties(trav_planners PROPERTIES EXPORT_NAME planners OUTPUT_NAME trav_planners)

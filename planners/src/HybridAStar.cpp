@@ -5,13 +5,16 @@
 #include "LatticeIndex.h"
 #include "MotionPrimitives.h"
 #include "ObstacleHeuristic.h"
+#include "PrimitiveTables.h"
 
+#include "trav/curves/PlanarCostField.h"
 #include "trav/curves/PlanarCostGrid.h"
 #include "trav/curves/PlanarCurve.h"
 
 #include <ompl/base/PlannerData.h>
 #include <ompl/base/goals/GoalRegion.h>
 #include <ompl/base/goals/GoalSampleableRegion.h>
+#include <ompl/base/goals/GoalState.h>
 #include <ompl/base/objectives/PathLengthOptimizationObjective.h>
 #include <ompl/base/spaces/DubinsStateSpace.h>
 #include <ompl/base/spaces/ReedsSheppStateSpace.h>
@@ -23,6 +26,7 @@
 #include <cmath>
 #include <limits>
 #include <string>
+#include <typeinfo>
 #include <utility>
 #include <vector>
 
@@ -87,6 +91,7 @@ namespace trav::planners
         explicit Impl(const ob::SpaceInformationPtr &space_information)
           : si_ptr(space_information), si(space_information.get()), curve(space_information->getStateSpace())
         {
+            cost_probe = si->allocState();
         }
 
         ~Impl()
@@ -95,6 +100,7 @@ namespace trav::planners
                 si->freeState(s);
             for (ob::State *s : tail_states)
                 si->freeState(s);
+            si->freeState(cost_probe);
             freeProblemStates();
         }
 
@@ -125,6 +131,14 @@ namespace trav::planners
         // Reeds-Shepp -> the space's, and the forward-only Dubins curve when reversing is penalised.
         std::shared_ptr<ob::DubinsStateSpace> dubins_space;
         std::vector<std::unique_ptr<curves::PlanarCurveModel>> analytic_curves;
+        // Fast paths (PlanarCostField.h): primitive costs from the objective's field, primitive checks at
+        // the motion validator's own sample poses.
+        curves::PlanarCostField field;  // empty: motionCost() / motionCostHeuristic()
+        bool field_from_source = false;
+        bool field_stale = false;
+        bool fast_check = false;
+        double check_step = 0.0;
+        double check_yaw_step = 0.0;
 
         // ---- problem states (kept until clear() or a new problem definition) ----
         std::weak_ptr<ob::ProblemDefinition> pdef_seen;  // whose start / goal states these are
@@ -137,6 +151,8 @@ namespace trav::planners
         std::vector<Node> nodes;
         std::vector<HeapEntry> heap;
         std::vector<std::vector<detail::PrimitiveDelta>> tables;  // per root
+        std::vector<detail::PrimitiveTables> prim_tables;          // per root
+        std::size_t curve_heuristic_skipped = 0;
         std::vector<double> root_yaw;
         std::vector<int> root_bin;
         bool obstacle_active = false;
@@ -150,9 +166,12 @@ namespace trav::planners
         std::vector<curves::Pose2D> tail_scratch;
         std::vector<ob::State *> tail_states;
         std::vector<ob::State *> tail_view;
+        ob::State *cost_probe = nullptr;  // interior samples of analytic pieces (allocated in the constructor)
 
         std::size_t expanded = 0;
         std::size_t heuristic_cells = 0;
+        curves::Pose2D goal_pose;
+        detail::TrigPose goal_trig;
         std::shared_ptr<og::PathGeometric> last_path;
         int last_path_node = -1;
         std::size_t last_tail = 0;
@@ -187,6 +206,8 @@ namespace trav::planners
             heap.clear();
             index.clear();
             tables.clear();
+            prim_tables.clear();
+            curve_heuristic_skipped = 0;
             root_yaw.clear();
             root_bin.clear();
             have_best = false;
@@ -245,17 +266,48 @@ namespace trav::planners
                          const ob::PlannerTerminationCondition &ptc)
         {
             far = false;
-            double h = goal_state != nullptr ? opt->motionCostHeuristic(state, goal_state).value()
-                                             : opt->identityCost().value();
+            if (field.empty() || goal_state == nullptr)
+            {
+                double h = goal_state != nullptr ? opt->motionCostHeuristic(state, goal_state).value()
+                                                 : opt->identityCost().value();
+                if (obstacle_active)
+                {
+                    const double h2 = obstacle.lowerBound(x, y, &ptc);
+                    if (h2 == kInf)
+                        far = true;
+                    else if (better(h, h2))
+                        h = h2;
+                }
+                return h;
+            }
+            // The objective's motionCostHeuristic is min_state_cost x the curve length (PlanarCostField.h);
+            // skip solving the curve where the 2D bound exceeds it for sure (it exceeds an upper bound of
+            // the curve length), since the heuristic is the max of both: the value does not change.
+            double h2 = -kInf;
             if (obstacle_active)
             {
-                const double h2 = obstacle.lowerBound(x, y, &ptc);
+                h2 = obstacle.lowerBound(x, y, &ptc);
                 if (h2 == kInf)
+                {
                     far = true;
-                else if (better(h, h2))
-                    h = h2;
+                    h2 = -kInf;
+                }
+                else if (curve.kind() != curves::CurveKind::Straight)
+                {
+                    const curves::Pose2D from = curves::PlanarCurveModel::pose(state);
+                    const detail::TrigPose a{from.x, from.y, from.yaw, std::cos(from.yaw), std::sin(from.yaw)};
+                    const double upper =
+                        field.min_state_cost *
+                        detail::curveLengthUpperBound(a, goal_trig, radius, curve.kind() == curves::CurveKind::ReedsShepp);
+                    if (h2 > upper * (1.0 + 1e-9) + 1e-12)
+                    {
+                        ++curve_heuristic_skipped;
+                        return h2;
+                    }
+                }
             }
-            return h;
+            const double h = field.min_state_cost * curve.length(state, goal_state);
+            return better(h, h2) ? h2 : h;
         }
 
         std::int64_t cellOf(double x, double y, int heading_bin) const
@@ -290,10 +342,10 @@ namespace trav::planners
             push({acceptance == 1.0 ? cost : cost / acceptance, -1.0, -1, false});
         }
 
-        /// Penalised cost of one piece of a connection, with its driving direction.
-        double pieceCost(const ob::State *a, const ob::State *b, bool &reverse, double non_straight, double reverse_pen)
+        /// Penalised cost of one piece of a connection whose motion cost is `c`, with its driving direction.
+        double pieceCost(const ob::State *a, const ob::State *b, bool &reverse, double non_straight, double reverse_pen,
+                         double c) const
         {
-            double c = opt->motionCost(a, b).value();
             const curves::Pose2D pa = curves::PlanarCurveModel::pose(a);
             const curves::Pose2D pb = curves::PlanarCurveModel::pose(b);
             const double along = (pb.x - pa.x) * std::cos(pa.yaw) + (pb.y - pa.y) * std::sin(pa.yaw);
@@ -370,22 +422,61 @@ namespace trav::planners
             tail_scratch.resize(count);
             for (std::size_t i = 0; i < count; ++i)
                 tail_scratch[i] = curves::PlanarCurveModel::pose(tail_view[i]);
-            for (std::size_t i = 1; i < count; ++i)
-                if (!si->checkMotion(tail_view[i - 1], tail_view[i]))
-                    return;
+            // Cost first (cheap with the objective's field), and the motions checked only for a connection
+            // that offer() would keep: the same outcome as checking first.
+            // With the field, a piece (a sub-curve of the connection, which is the space's curve between
+            // its ends) costs the field's integral along the connection's own samples at the integration
+            // step, as motionCost() samples the piece (PlanarCostField.h).
+            const bool field_cost = !field.empty() && analytic.kind() == curve.kind();
             double cost = n.g;
             bool have_direction = n.moved;
             bool direction = n.reverse;
             for (std::size_t i = 1; i < count; ++i)
             {
                 bool reverse = false;
-                const double c = pieceCost(tail_view[i - 1], tail_view[i], reverse, non_straight, reverse_pen);
+                double motion = 0.0;
+                if (field_cost)
+                {
+                    const double piece_length = length / static_cast<double>(segments);
+                    const auto samples = static_cast<std::size_t>(
+                        std::max(1.0, std::ceil(piece_length / field.integration_step - 1e-9)));
+                    double chords = 0.0;
+                    double integral = 0.0;
+                    curves::Pose2D previous = tail_scratch[i - 1];
+                    for (std::size_t j = 1; j <= samples; ++j)
+                    {
+                        curves::Pose2D at = tail_scratch[i];
+                        if (j < samples)
+                        {
+                            bool first = false;
+                            const double t = (static_cast<double>(i - 1) + static_cast<double>(j) / samples) /
+                                             static_cast<double>(segments);
+                            if (dubins != nullptr)
+                                dubins->interpolate(n.state, goal_state, t, first, dubins_path, cost_probe);
+                            else
+                                rs->interpolate(n.state, goal_state, t, first, rs_path, cost_probe);
+                            at = curves::PlanarCurveModel::pose(cost_probe);
+                        }
+                        chords += std::hypot(at.x - previous.x, at.y - previous.y);
+                        integral += detail::segmentIntegral(field, previous.x, previous.y, at.x, at.y);
+                        previous = at;
+                    }
+                    motion = chords > 0.0 ? integral * (piece_length / chords) : 0.0;
+                }
+                else
+                    motion = opt->motionCost(tail_view[i - 1], tail_view[i]).value();
+                const double c = pieceCost(tail_view[i - 1], tail_view[i], reverse, non_straight, reverse_pen, motion);
                 cost = opt->combineCosts(ob::Cost(cost), ob::Cost(c)).value();
                 if (have_direction && reverse != direction && change_pen > 0.0)
                     cost = opt->combineCosts(ob::Cost(cost), ob::Cost(change_pen)).value();
                 have_direction = true;
                 direction = reverse;
             }
+            if (have_best && !better(cost, best_cost))
+                return;
+            for (std::size_t i = 1; i < count; ++i)
+                if (!si->checkMotion(tail_view[i - 1], tail_view[i]))
+                    return;
             offer(idx, cost, &tail_scratch);
         }
 
@@ -455,6 +546,8 @@ namespace trav::planners
                                    &HybridAStar::getObstacleHeuristicDownsample, "1:1:4");
         declareParam<double>("analytic_expansion_ratio", this, &HybridAStar::setAnalyticExpansionRatio,
                              &HybridAStar::getAnalyticExpansionRatio, "0.5:0.5:20.");
+        declareParam<bool>("use_primitive_tables", this, &HybridAStar::setUsePrimitiveTables,
+                           &HybridAStar::getUsePrimitiveTables, "0,1");
 
         addPlannerProgressProperty("expanded nodes INTEGER",
                                    [this] { return std::to_string(impl_->expanded); });
@@ -624,6 +717,12 @@ namespace trav::planners
         analytic_expansion_ratio_ = ratio;
     }
 
+    void HybridAStar::setUsePrimitiveTables(bool use)
+    {
+        use_primitive_tables_ = use;
+        invalidateSetup();
+    }
+
     std::size_t HybridAStar::expandedNodeCount() const
     {
         return impl_->expanded;
@@ -772,6 +871,23 @@ namespace trav::planners
         else
             im.obstacle.setGrid({});
 
+        // Fast paths: the objective's cost field and the motion validator's sampling (PlanarCostField.h).
+        const auto *field_source = dynamic_cast<const curves::PlanarCostFieldSource *>(im.opt.get());
+        im.field_stale = false;
+        if (!use_primitive_tables_)
+            field_source = nullptr;
+        im.field_from_source = field_source != nullptr;
+        im.field = field_source != nullptr ? field_source->planarCostField() : curves::PlanarCostField{};
+        if (!im.field.empty() && im.field.state_cost.size() != static_cast<std::size_t>(im.field.size_x) *
+                                                                    static_cast<std::size_t>(im.field.size_y))
+            im.field = curves::PlanarCostField{};
+        const auto *sampling = use_primitive_tables_
+                                   ? dynamic_cast<const curves::PlanarMotionSampling *>(si_->getMotionValidator().get())
+                                   : nullptr;
+        im.fast_check = sampling != nullptr && sampling->checkStep() > 0.0 && sampling->checkYawStep() > 0.0;
+        im.check_step = im.fast_check ? sampling->checkStep() : 0.0;
+        im.check_yaw_step = im.fast_check ? sampling->checkYawStep() : 0.0;
+
         im.analytic_curves.clear();
         im.dubins_space.reset();
         if (im.curve.kind() != curves::CurveKind::Straight)
@@ -793,6 +909,7 @@ namespace trav::planners
         impl_->freeProblemStates();
         impl_->pdef_seen.reset();
         impl_->grid_stale = impl_->grid_from_source;
+        impl_->field_stale = impl_->field_from_source;
     }
 
     // ---- solve ----------------------------------------------------------------------------------------------
@@ -813,6 +930,12 @@ namespace trav::planners
             if (const auto *source = dynamic_cast<const curves::PlanarCostGridSource *>(im.opt.get()))
                 im.obstacle.setGrid(source->planarCostGrid(), obstacle_heuristic_downsample_);
             im.grid_stale = false;
+        }
+        if (im.field_stale)
+        {
+            if (const auto *source = dynamic_cast<const curves::PlanarCostFieldSource *>(im.opt.get()))
+                im.field = source->planarCostField();
+            im.field_stale = false;
         }
 
         if (im.pdef_seen.lock() != pdef_)
@@ -840,6 +963,22 @@ namespace trav::planners
             im.goal_state = si_->cloneState(g);
         }
         const auto *goal_region = dynamic_cast<const ob::GoalRegion *>(goal);
+        // An ob::GoalState (exactly that class) is satisfied within its threshold of the space's distance,
+        // which for SE2 / Dubins / Reeds-Shepp spaces is never below the Euclidean distance: where the
+        // Euclidean distance exceeds the threshold and the best approximate distance so far, solving the
+        // curve for distanceGoal() can change nothing.
+        // (An SE2StateSpace's distance is the R2 distance times its subspace weight plus the weighted SO(2)
+        // distance: a lower bound only while that weight is at least 1, OMPL's default.)
+        const bool distance_above_euclidean =
+            im.curve.kind() != curves::CurveKind::Straight ||
+            si_->getStateSpace()->as<ob::CompoundStateSpace>()->getSubspaceWeight(0) >= 1.0;
+        const ob::GoalState *plain_goal = distance_above_euclidean && goal != nullptr &&
+                                                  typeid(*goal) == typeid(ob::GoalState)
+                                              ? static_cast<const ob::GoalState *>(goal)
+                                              : nullptr;
+        curves::Pose2D plain_goal_pose;
+        if (plain_goal != nullptr)
+            plain_goal_pose = curves::PlanarCurveModel::pose(plain_goal->getState());
 
         im.resetSearch();
         im.weight = heuristic_weight_;
@@ -851,6 +990,15 @@ namespace trav::planners
         curves::Pose2D goal_pose;
         if (analytic)
             goal_pose = curves::PlanarCurveModel::pose(im.goal_state);
+        im.goal_pose = goal_pose;
+        im.goal_trig = {goal_pose.x, goal_pose.y, goal_pose.yaw, std::cos(goal_pose.yaw), std::sin(goal_pose.yaw)};
+        detail::PrimitiveTables::Config table_config;
+        table_config.kind = im.curve.kind();
+        table_config.space_radius = im.curve.turningRadius();
+        table_config.cost_step = im.field.empty() ? 0.0 : im.field.integration_step;
+        table_config.check_step = im.check_step;
+        table_config.check_yaw_step = im.check_yaw_step;
+        const bool use_tables = table_config.cost_step > 0.0 || table_config.check_step > 0.0;
 
         im.obstacle_active = false;
         if (use_obstacle_heuristic_ && im.goal_state != nullptr && !im.obstacle.empty() && !im.obstacle.allZero())
@@ -877,6 +1025,9 @@ namespace trav::planners
             const int root = static_cast<int>(im.tables.size());
             im.tables.emplace_back();
             im.prims.tabulate(p.yaw, im.tables.back());
+            im.prim_tables.emplace_back();
+            if (use_tables)
+                im.prim_tables.back().build(im.prims, p.yaw, table_config);
             im.root_yaw.push_back(p.yaw);
             const double turns = std::floor(curves::wrapAngle(p.yaw) / im.bin_size + 0.5);
             im.root_bin.push_back(((static_cast<int>(turns) % im.bins) + im.bins) % im.bins);
@@ -904,6 +1055,7 @@ namespace trav::planners
         }
 
         ob::State *scratch = im.take();
+        ob::State *probe = im.take();  // intermediate poses of precomputed primitive checks
         int approx_node = 0;
         double approx_metric = kInf;
         std::size_t since_analytic = std::numeric_limits<std::size_t>::max() / 2;
@@ -931,7 +1083,16 @@ namespace trav::planners
             ++im.expanded;
 
             double distance = kInf;
-            const bool satisfied = goal->isSatisfied(parent.state, &distance);
+            bool satisfied = false;
+            bool continue_goal_check = true;
+            if (plain_goal != nullptr)
+            {
+                const double euclidean = std::hypot(parent.x - plain_goal_pose.x, parent.y - plain_goal_pose.y);
+                if (euclidean > plain_goal->getThreshold() && euclidean >= approx_metric)
+                    continue_goal_check = false;
+            }
+            if (continue_goal_check)
+                satisfied = goal->isSatisfied(parent.state, &distance);
             const double metric = goal_region != nullptr ? distance : parent.h;
             if (metric < approx_metric)
             {
@@ -960,6 +1121,8 @@ namespace trav::planners
             const detail::PrimitiveDelta *deltas = im.tables[static_cast<std::size_t>(parent.root)].data() +
                                                    static_cast<std::size_t>(parent.k) * primitive_count;
             const double root_yaw = im.root_yaw[static_cast<std::size_t>(parent.root)];
+            const detail::PrimitiveTables &fast = im.prim_tables[static_cast<std::size_t>(parent.root)];
+            const double parent_yaw = root_yaw + parent.k * im.bin_size;
             for (std::size_t p = 0; p < primitive_count; ++p)
             {
                 const detail::MotionPrimitive &m = prims[p];
@@ -980,7 +1143,9 @@ namespace trav::planners
                 // most children are popped, and each then costs two heap operations.)
                 if (!si_->isValid(scratch))
                     continue;
-                double c = im.opt->motionCost(parent.state, scratch).value();
+                double c = !im.field.empty() && fast.hasCost(p)
+                               ? fast.cost(im.field, parent.x, parent.y, parent.k, p)
+                               : im.opt->motionCost(parent.state, scratch).value();
                 if (m.turn)
                     c *= non_straight;
                 if (m.reverse)
@@ -990,7 +1155,21 @@ namespace trav::planners
                 const double g = im.opt->combineCosts(ob::Cost(parent.g), ob::Cost(c)).value();
                 if (existing >= 0 && !im.better(g, im.nodes[static_cast<std::size_t>(existing)].g))
                     continue;
-                if (!si_->checkMotion(parent.state, scratch))
+                if (im.fast_check && fast.hasCheck(p))
+                {
+                    // The motion validator's own poses (PlanarMotionSampling); the last is the end, checked.
+                    std::size_t count = 0;
+                    const detail::PoseOffset *poses = fast.checkPoses(parent.k, p, count);
+                    bool valid = true;
+                    for (std::size_t i = 0; valid && i + 1 < count; ++i)
+                    {
+                        setPose(probe, parent.x + poses[i].dx, parent.y + poses[i].dy, parent_yaw + poses[i].dyaw);
+                        valid = si_->isValid(probe);
+                    }
+                    if (!valid)
+                        continue;
+                }
+                else if (!si_->checkMotion(parent.state, scratch))
                     continue;
                 bool far = false;
                 const double h = im.heuristic(scratch, x, y, far, ptc);

@@ -43,6 +43,10 @@ namespace trav::plugin
                 blocked_(x, y) = obstacle ? 1 : 0;
             }
         obstacle_distance_ = euclideanDistanceTransform(blocked_, g.resolution());
+        // Discs of the body's width or less covering it, for the quick accept in isPoseValid().
+        const VehicleFootprint &fp = options_.footprint;
+        cover_count_ = std::max(1, static_cast<int>(std::ceil(fp.length / fp.width - 1e-9)));
+        cover_radius_ = std::hypot(fp.length / (2.0 * cover_count_), fp.width / 2.0);
         integration_step_ = options_.integration_step > 0.0 ? options_.integration_step : g.resolution() / 4.0;
         check_step_ = options_.check_step > 0.0 ? options_.check_step : g.resolution() / 2.0;
     }
@@ -143,6 +147,31 @@ namespace trav::plugin
                                 centre.x() + reach < hi.x() && centre.y() + reach < hi.y();
             if ((inside || !off_map_blocked_) &&
                 obstacle_distance_(centre_cell.x, centre_cell.y) > reach + 2.0 * half_diagonal)
+                return true;
+            // Quick reject: a blocked cell's centre lies inside the inscribed circle, so the body covers it.
+            if (why == nullptr &&
+                obstacle_distance_(centre_cell.x, centre_cell.y) < fp.inscribedRadius() - 2.0 * half_diagonal)
+                return false;
+        }
+        // Quick accept by the discs that cover the body (`cover_count_` along its axis, each of radius
+        // `cover_radius_`): each disc's cell is farther from every blocked centre than its radius plus two
+        // half diagonals, and (where the world off the map is blocked) each disc stays on the map.
+        {
+            const Eigen::Vector2d lo = g.origin();
+            const Eigen::Vector2d hi = g.upperCorner();
+            const double spacing = fp.length / cover_count_;
+            bool all_clear = true;
+            for (int i = 0; all_clear && i < cover_count_; ++i)
+            {
+                const double along = -fp.rear_overhang + spacing * (i + 0.5);
+                const Eigen::Vector2d disc(pose.x + c * along, pose.y + s * along);
+                const CellIndex cell = g.cellOf(disc);
+                const bool on_map = disc.x() - cover_radius_ >= lo.x() && disc.y() - cover_radius_ >= lo.y() &&
+                                    disc.x() + cover_radius_ < hi.x() && disc.y() + cover_radius_ < hi.y();
+                all_clear = g.contains(cell) && (on_map || !off_map_blocked_) &&
+                            obstacle_distance_(cell.x, cell.y) > cover_radius_ + 2.0 * half_diagonal;
+            }
+            if (all_clear)
                 return true;
         }
         // Exact: walk the cells the rectangle touches.

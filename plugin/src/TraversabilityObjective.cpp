@@ -55,6 +55,28 @@ namespace trav::plugin
         return context_->map().planarCostGrid();
     }
 
+    curves::PlanarCostField TraversabilityObjective::planarCostField() const
+    {
+        const PlanningMap &map = context_->map();
+        const GridGeometry &g = map.geometry();
+        curves::PlanarCostField field;
+        field.resolution = g.resolution();
+        field.origin_x = g.origin().x();
+        field.origin_y = g.origin().y();
+        field.size_x = g.sizeX();
+        field.size_y = g.sizeY();
+        field.state_cost.resize(static_cast<std::size_t>(g.sizeX()) * static_cast<std::size_t>(g.sizeY()));
+        const FloatLayer &cost = map.stateCostLayer();
+        for (int y = 0; y < g.sizeY(); ++y)
+            for (int x = 0; x < g.sizeX(); ++x)
+                field.state_cost[static_cast<std::size_t>(y) * static_cast<std::size_t>(g.sizeX()) +
+                                 static_cast<std::size_t>(x)] = cost(x, y);
+        field.outside_cost = map.stateCostAt({g.origin().x() - g.resolution(), g.origin().y() - g.resolution()});
+        field.integration_step = map.integrationStep();
+        field.min_state_cost = map.minStateCost();
+        return field;
+    }
+
     ob::Cost TraversabilityObjective::costToGoLowerBound(const ob::State *state, const ob::Goal *goal) const
     {
         const curves::Pose2D from = curves::PlanarCurveModel::pose(state);

@@ -76,6 +76,18 @@ namespace trav::plugin
     {
     }
 
+    double CurveMotionValidator::checkStep() const
+    {
+        return context_->map().checkStep();
+    }
+
+    double CurveMotionValidator::checkYawStep() const
+    {
+        // Heading step such that no footprint point moves farther than the check step by rotation.
+        const PlanningMap &map = context_->map();
+        return map.checkStep() / std::max(map.options().footprint.maxReachFromReference(), 1e-6);
+    }
+
     bool CurveMotionValidator::checkMotion(const ob::State *s1, const ob::State *s2) const
     {
         std::pair<ob::State *, double> unused(nullptr, 0.0);
@@ -86,11 +98,8 @@ namespace trav::plugin
                                            std::pair<ob::State *, double> &last_valid) const
     {
         const PlanningMap &map = context_->map();
-        const double step = map.checkStep();
-        // Heading step such that no footprint point moves farther than `step` by rotation.
-        const double yaw_step = step / std::max(map.options().footprint.maxReachFromReference(), 1e-6);
         std::vector<curves::Pose2D> poses;
-        curve_model_.sample(s1, s2, step, yaw_step, poses);
+        curve_model_.sample(s1, s2, checkStep(), checkYawStep(), poses);
         // OMPL's contract: s1 is valid already; check everything after it.
         const std::size_t segments = poses.size() - 1;
         for (std::size_t i = 1; i < poses.size(); ++i)

@@ -103,6 +103,28 @@ namespace trav::planners
     /// | use_obstacle_heuristic | true | use the cost-aware 2D grid heuristic |
     /// | obstacle_heuristic_downsample | 2 | grid cells merged per 2D-heuristic cell along x and y (1..8) |
     /// | analytic_expansion_ratio | 3.5 | (> 0) larger = analytic expansion tried more often |
+    /// | use_primitive_tables | true | use the precomputed primitive fast paths below when the objective / motion validator offer them |
+    ///
+    /// **Precomputed primitives** (`use_primitive_tables`; Dolgov et al. 2008 and nav2's Smac Hybrid-A*
+    /// precompute their primitives likewise). Per root and heading bin, the world-frame offsets of the poses
+    /// at which the objective samples each primitive and at which the motion validator checks it are
+    /// tabulated (trav/curves/PlanarCostField.h), for the primitives whose real motion is known in closed
+    /// form (every primitive in SE2: the chord; else straight steps and arcs of the space's radius of at
+    /// most a quarter turn: the Dubins / Reeds-Shepp curve between their ends is the arc). When the
+    /// objective is a curves::PlanarCostFieldSource, such a primitive costs the exact line integral of the
+    /// field along the tabulated chords, scaled to the arc length, which is what motionCost() computes (up
+    /// to round-off in the sample positions); when the space information's motion validator is a
+    /// curves::PlanarMotionSampling, it is checked by si->isValid at the validator's own tabulated poses
+    /// instead of checkMotion(). With a field, the curve term of the heuristic is min_state_cost x the curve
+    /// length (the objective's motionCostHeuristic by the field's contract), and the curve is not solved
+    /// where the 2D bound exceeds min_state_cost x the shorter LSL / RSR path (an upper bound of the curve
+    /// length), since the max then is the 2D bound: heuristic values are unchanged. The pieces of an
+    /// analytic connection by the space's own curve are costed on the field too (the connection's own
+    /// samples at the integration step), and their motions are checked only when the connection would
+    /// improve the best one (the outcome of checking first). An ob::GoalState (exactly that class) is asked
+    /// for its curve distance only where the Euclidean distance, a lower bound of it, is within the threshold
+    /// or below the best approximate distance so far. Other objectives and validators take the general
+    /// path; `use_primitive_tables` false restores it everywhere (the searches agree: tests compare them).
     class HybridAStar : public ompl::base::Planner
     {
     public:
@@ -208,6 +230,13 @@ namespace trav::planners
             return analytic_expansion_ratio_;
         }
 
+        /// \brief Whether the precomputed primitive fast paths are used where offered (see the class docs).
+        void setUsePrimitiveTables(bool use);
+        bool getUsePrimitiveTables() const
+        {
+            return use_primitive_tables_;
+        }
+
         /// \brief Nodes expanded by the last solve().
         std::size_t expandedNodeCount() const;
         /// \brief Cells the 2D heuristic settled during the last solve().
@@ -235,6 +264,7 @@ namespace trav::planners
         bool use_obstacle_heuristic_ = true;
         unsigned int obstacle_heuristic_downsample_ = 2;
         double analytic_expansion_ratio_ = 3.5;
+        bool use_primitive_tables_ = true;
 
         std::unique_ptr<Impl> impl_;
     };

@@ -114,6 +114,8 @@ namespace trav::plugin
         FloatLayer obstacle_distance_;
         double outside_cost_ = 1.0;
         double min_state_cost_ = 1.0;
+        int cover_count_ = 1;        ///< discs covering the footprint (quick accept)
+        double cover_radius_ = 0.0;  ///< [m] their radius
         double integration_step_ = 0.05;
         double check_step_ = 0.1;
         bool off_map_blocked_ = true;

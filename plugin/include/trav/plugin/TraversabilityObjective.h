@@ -2,6 +2,7 @@
 /// \file
 /// \brief The OMPL optimization objective over a traversability map.
 
+#include "trav/curves/PlanarCostField.h"
 #include "trav/curves/PlanarCostGrid.h"
 #include "trav/curves/PlanarCurve.h"
 #include "trav/plugin/PlanningContext.h"
@@ -23,9 +24,13 @@ namespace trav::plugin
     ///   length (the obstacle-free curve length; the Euclidean distance to a goal region minus its
     ///   threshold), so both are admissible. SE2 distance() (metres plus radians) is never used.
     /// - planarCostGrid(): per-cell cost lower bounds for Hybrid-A*'s 2D heuristic.
+    /// - planarCostField(): the state-cost field itself, with which motionCost() and motionCostHeuristic()
+    ///   are computed (curves::PlanarCostFieldSource), so Hybrid-A* can cost its precomputed primitives.
     ///
     /// Costs are combined additively (identity 0), as path costs should be.
-    class TraversabilityObjective : public ompl::base::OptimizationObjective, public curves::PlanarCostGridSource
+    class TraversabilityObjective : public ompl::base::OptimizationObjective,
+                                    public curves::PlanarCostGridSource,
+                                    public curves::PlanarCostFieldSource
     {
     public:
         /// \param si space information of an SE(2)-type space
@@ -36,6 +41,7 @@ namespace trav::plugin
         ompl::base::Cost motionCost(const ompl::base::State *s1, const ompl::base::State *s2) const override;
         ompl::base::Cost motionCostHeuristic(const ompl::base::State *s1, const ompl::base::State *s2) const override;
         curves::PlanarCostGrid planarCostGrid() const override;
+        curves::PlanarCostField planarCostField() const override;
 
         /// \brief Lower bound of the cost from `state` to `goal`: see the class comment.
         ompl::base::Cost costToGoLowerBound(const ompl::base::State *state, const ompl::base::Goal *goal) const;

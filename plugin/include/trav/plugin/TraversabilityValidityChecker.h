@@ -2,6 +2,7 @@
 /// \file
 /// \brief State validity and motion validity of the vehicle's footprint on a traversability map.
 
+#include "trav/curves/PlanarCostField.h"
 #include "trav/curves/PlanarCurve.h"
 #include "trav/plugin/PlanningContext.h"
 
@@ -41,7 +42,9 @@ namespace trav::plugin
     /// \brief Checks a motion along its real curve (straight, Dubins or Reeds-Shepp) at arc-length steps
     /// of the map's check step (half a cell by default), with heading steps small enough that no
     /// footprint corner moves farther than that step; OMPL 1.5.2's validSegmentCount() is not used.
-    class CurveMotionValidator : public ompl::base::MotionValidator
+    /// As a curves::PlanarMotionSampling it tells planners these steps: checkMotion(a, b) accepts exactly
+    /// when the TraversabilityValidityChecker it is installed with (install()) accepts every sampled pose.
+    class CurveMotionValidator : public ompl::base::MotionValidator, public curves::PlanarMotionSampling
     {
     public:
         CurveMotionValidator(const ompl::base::SpaceInformationPtr &si, std::shared_ptr<const PlanningContext> context);
@@ -49,6 +52,11 @@ namespace trav::plugin
         bool checkMotion(const ompl::base::State *s1, const ompl::base::State *s2) const override;
         bool checkMotion(const ompl::base::State *s1, const ompl::base::State *s2,
                          std::pair<ompl::base::State *, double> &last_valid) const override;
+
+        /// \brief The map's check step [m].
+        double checkStep() const override;
+        /// \brief checkStep() / the footprint's largest reach from the reference point [rad].
+        double checkYawStep() const override;
 
     private:
         std::shared_ptr<const PlanningContext> context_;
