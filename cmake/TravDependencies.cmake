@@ -20,3 +20,9 @@ if(TARGET yaml-cpp::yaml-cpp)
 else()
   set(TRAV_YAML_TARGET yaml-cpp)
 endif()
+
+# LibTorch for trav::learning (optional: the module is skipped when it is not found). Found here, at the
+# top, so that its imported targets are visible to the tests and demos too.
+if(TRAV_BUILD_LEARNING)
+  find_package(Torch QUIET)
+endif()

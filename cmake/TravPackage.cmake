@@ -1,6 +1,11 @@
 # Installs the libraries, headers and a CMake package so that other projects can
 #   find_package(trav REQUIRED)  and link  trav::plugin / trav::planners / trav::io / trav::core.
 include(CMakePackageConfigHelpers)
+if(TARGET trav_learning)
+  set(TRAV_WITH_LEARNING ON)  # travConfig.cmake then finds Torch for trav::learning
+else()
+  set(TRAV_WITH_LEARNING OFF)
+endif()
 
 install(TARGETS ${TRAV_EXPORTED_TARGETS} trav_ompl
   EXPORT travTargets

@@ -54,4 +54,18 @@ if(TRAV_BUILD_PERCEPTION)
   add_subdirectory(dataset)
 endif()
 
+# trav::learning — section III-C: the encoder-decoder, the losses (eq. 5-11), training, saved models.
+# LibTorch only (+ OpenCV, yaml-cpp); also builds on its own: cmake -S src/learning -B ...
+# trav::online — section III-D: the prototype queue while driving and the live cost layer (needs perception).
+if(TRAV_BUILD_LEARNING)
+  if(Torch_FOUND)
+    add_subdirectory(learning)
+    if(TRAV_BUILD_PERCEPTION)
+      add_subdirectory(online)
+    endif()
+  else()
+    message(STATUS "trav::learning skipped: LibTorch (find_package(Torch)) not found; set Torch_DIR to build it")
+  endif()
+endif()
+
 set(TRAV_EXPORTED_TARGETS ${TRAV_EXPORTED_TARGETS} trav_core trav_io trav_curves PARENT_SCOPE)

@@ -80,6 +80,7 @@ namespace trav::app
             {
                 ob::PlannerPtr planner = planners::makePlanner(name, ss.getSpaceInformation(), hints);
                 planner->setName(name);
+                applyPlannerParams(*planner, name, spec.planner_params);
                 benchmark.addPlanner(planner);
             }
             // Log what OMPL's Benchmark does not: the path's objective cost, its curve length and an
@@ -252,6 +253,69 @@ namespace trav::app
         }
     }  // namespace
 
+    PlannerParamOverride parsePlannerParam(const std::string &text)
+    {
+        const std::size_t equals = text.find('=');
+        PlannerParamOverride o;
+        if (equals != std::string::npos)
+        {
+            const std::string key = text.substr(0, equals);
+            o.value = text.substr(equals + 1);
+            const std::size_t dot = key.find('.');
+            o.planner = dot == std::string::npos ? std::string() : key.substr(0, dot);
+            o.name = dot == std::string::npos ? key : key.substr(dot + 1);
+        }
+        if (equals == std::string::npos || o.name.empty() || o.value.empty() ||
+            (o.planner.empty() && text.find('.') < equals))
+            throw InputError("--planner-param '" + text + "': expected NAME=VALUE or PLANNER.NAME=VALUE");
+        return o;
+    }
+
+    void applyPlannerParams(ob::Planner &planner, const std::string &planner_name,
+                            const std::vector<PlannerParamOverride> &overrides)
+    {
+        ob::ParamSet &params = planner.params();
+        for (const PlannerParamOverride &o : overrides)
+        {
+            if (!o.planner.empty() && o.planner != planner_name)
+                continue;
+            if (!params.hasParam(o.name))
+            {
+                std::vector<std::string> names;
+                params.getParamNames(names);
+                std::ostringstream why;
+                why << "--planner-param: planner '" << planner_name << "' has no parameter '" << o.name
+                    << "' (its parameters:";
+                for (std::size_t i = 0; i < names.size(); ++i)
+                    why << (i == 0 ? " " : ", ") << names[i];
+                why << ")";
+                throw InputError(why.str());
+            }
+            // The setters of trav's planners reject bad values by keeping the old one: read it back.
+            bool accepted = false;
+            try
+            {
+                accepted = params.setParam(o.name, o.value);
+            }
+            catch (const std::exception &e)  // OMPL's lexical casts throw ompl::Exception on text like "abc"
+            {
+                throw InputError("--planner-param: planner '" + planner_name + "' rejects " + o.name + " = '" +
+                                 o.value + "': " + e.what());
+            }
+            std::string now;
+            if (accepted && params.getParam(o.name, now))
+            {
+                const double wanted = toNumber(o.value);
+                const double got = toNumber(now);
+                if (std::isfinite(wanted) && std::isfinite(got))
+                    accepted = std::abs(wanted - got) <= 1e-9 * std::max(1.0, std::abs(wanted));
+            }
+            if (!accepted)
+                throw InputError("--planner-param: planner '" + planner_name + "' rejects " + o.name + " = '" +
+                                 o.value + "'" + (now.empty() ? std::string() : " (it keeps " + now + ")"));
+        }
+    }
+
     std::string BenchmarkSpec::validate() const
     {
         std::ostringstream why;
@@ -336,6 +400,20 @@ namespace trav::app
                 }
                 queries.push_back(spec.queries);
             }
+        }
+        // Planner parameters: set them once on throw-away planners, so that a bad one fails here too.
+        {
+            ompl::geometric::SimpleSetup &ss = *jobs.front()->planning().setup;
+            planners::PlannerHints hints;
+            hints.cell_size = jobs.front()->cellSize();
+            hints.turning_radius = spec.options.turning_radius;
+            for (const PlannerParamOverride &o : spec.planner_params)
+                if (!o.planner.empty() &&
+                    std::find(spec.planners.begin(), spec.planners.end(), o.planner) == spec.planners.end())
+                    throw InputError("--planner-param: planner '" + o.planner + "' is not benchmarked");
+            for (const std::string &name : spec.planners)
+                applyPlannerParams(*planners::makePlanner(name, ss.getSpaceInformation(), hints), name,
+                                   spec.planner_params);
         }
         createDirectories(spec.out);
         std::size_t total = 0;

@@ -5,6 +5,8 @@
 
 #include "PlanningJob.h"
 
+#include <ompl/base/Planner.h>
+
 #include <string>
 #include <vector>
 
@@ -16,6 +18,24 @@ namespace trav::app
         curves::Pose2D start;
         curves::Pose2D goal;
     };
+
+    /// \brief A planner parameter override, set through the planner's ompl::base::ParamSet (declareParam).
+    struct PlannerParamOverride
+    {
+        std::string planner;  ///< planner name it applies to; empty = every benchmarked planner
+        std::string name;     ///< parameter name, e.g. "heuristic_weight"
+        std::string value;    ///< its value as text, e.g. "2.5"
+    };
+
+    /// \brief Parses "NAME=VALUE" or "PLANNER.NAME=VALUE" (the form of `trav bench --planner-param`).
+    /// \throws InputError naming the text when it is not of that form.
+    PlannerParamOverride parsePlannerParam(const std::string &text);
+
+    /// \brief Sets every override that applies to `planner_name` on `planner` through its ParamSet.
+    /// \throws InputError for a parameter the planner does not declare (listing those it does) or a value
+    /// its setter rejects.
+    void applyPlannerParams(ompl::base::Planner &planner, const std::string &planner_name,
+                            const std::vector<PlannerParamOverride> &overrides);
 
     /// \brief What to run.
     struct BenchmarkSpec
@@ -32,6 +52,7 @@ namespace trav::app
         double within_fraction = 0.05;    ///< "within 5 % of the best cost"
         unsigned int seed = 1;
         std::string out;                  ///< output folder
+        std::vector<PlannerParamOverride> planner_params;  ///< applied to each planner before it runs
 
         std::string validate() const;
     };

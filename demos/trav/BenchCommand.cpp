@@ -25,6 +25,7 @@ namespace trav::app
             unsigned int runs = BenchmarkSpec{}.runs;
             unsigned int seed = BenchmarkSpec{}.seed;
             std::string out;
+            std::vector<std::string> planner_params;  // "NAME=VALUE" / "PLANNER.NAME=VALUE"
             PlanningOptionsCli planning;
         };
 
@@ -58,6 +59,8 @@ namespace trav::app
             spec.runs = cli.runs;
             spec.seed = cli.seed;
             spec.out = cli.out;
+            for (const std::string &text : cli.planner_params)
+                spec.planner_params.push_back(parsePlannerParam(text));
             const auto runs = runBenchmark(spec);
             std::cerr << "trav bench: " << runs.size() << " runs; wrote " << cli.out << "/{summary.md,runs.csv,*.log}\n";
             return kExitSuccess;
@@ -80,6 +83,9 @@ namespace trav::app
         command->add_option("--runs", options->runs, "runs per planner and query")->capture_default_str();
         command->add_option("--seed", options->seed, "seed of the queries and of sampling planners")->capture_default_str();
         command->add_option("--out", options->out, "output folder")->required();
+        command->add_option("--planner-param", options->planner_params,
+                            "NAME=VALUE (or PLANNER.NAME=VALUE): set a planner parameter through its OMPL ParamSet, "
+                            "e.g. heuristic_weight=2.5 (repeatable; an unknown name lists the planner's parameters)");
         options->planning.addTo(*command);
         command->callback([options, &run] { run = [options] { return runBench(*options); }; });
     }

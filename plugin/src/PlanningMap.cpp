@@ -10,6 +10,11 @@
 
 namespace trav::plugin
 {
+    namespace
+    {
+        constexpr double kInfinityGrid = std::numeric_limits<double>::infinity();
+    }  // namespace
+
     PlanningMap::PlanningMap(std::shared_ptr<const MapSnapshot> snapshot, const PlanningOptions &options)
       : snapshot_(std::move(snapshot)), options_(options)
     {
@@ -82,14 +87,29 @@ namespace trav::plugin
         grid.size_x = g.sizeX();
         grid.size_y = g.sizeY();
         grid.min_state_cost.resize(g.cellCount());
-        // A reference point within referenceDepth() of a blocked cell's square puts the body on it. The
-        // distance transform is between centres: subtract a cell diagonal to stay a sound bound.
-        const double surely_blocked_within =
-            options_.footprint.referenceDepth() - std::sqrt(2.0) * g.resolution();
+        // Footprint-aware erosion (the inflation by the inscribed radius of Dolgov et al. 2008 and nav2's
+        // Smac planners, made provable for the reference point). Every valid pose keeps its whole
+        // rectangle off every blocked cell's square (also one it only touches), and the rectangle contains
+        // the closed disc of radius rho = referenceDepth() = min(rear_overhang, length - rear_overhang,
+        // width / 2) about the reference point p (the rear axle): so dist(p, square) > rho for every blocked
+        // square. For a square of edge r with centre b, |p - b| >= dist(p, square) + r / 2 (in an edge's
+        // strip the excess is at least r / 2; in a corner's quadrant |u + v| >= |u| + r / 2 for u, v with
+        // non-negative components and |v| = r / sqrt(2)). If p lies in the cell of centre q, |p - q| <=
+        // r / sqrt(2), hence EDT(q) = min over blocked b of |q - b| >= rho + r / 2 - r / sqrt(2): a cell
+        // whose centre-to-centre distance (the exact EDT) is below that can hold no valid reference point.
+        // Likewise, where the world off the map is blocked (Forbid), p stays rho inside the map edge, so a
+        // cell whose centre is closer than rho - r / 2 to the edge is blocked. A float margin keeps it sound.
+        const double r = g.resolution();
+        const double rho = options_.footprint.referenceDepth();
+        const double margin = 1e-6 * std::max(1.0, rho);
+        const double surely_blocked_within = rho + (0.5 - std::sqrt(0.5)) * r - margin;
+        const double edge_within = off_map_blocked_ ? rho - 0.5 * r - margin : -kInfinityGrid;
         for (int y = 0; y < g.sizeY(); ++y)
             for (int x = 0; x < g.sizeX(); ++x)
             {
-                const bool blocked = blocked_(x, y) != 0 || obstacle_distance_(x, y) < surely_blocked_within;
+                const double to_edge = r * (std::min({x, y, g.sizeX() - 1 - x, g.sizeY() - 1 - y}) + 0.5);
+                const bool blocked = blocked_(x, y) != 0 || obstacle_distance_(x, y) < surely_blocked_within ||
+                                     to_edge < edge_within;
                 grid.min_state_cost[g.linearIndex({x, y})] =
                     blocked ? curves::PlanarCostGrid::blocked() : state_cost_(x, y);
             }

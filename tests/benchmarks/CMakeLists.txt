@@ -6,3 +6,10 @@ find_package(benchmark REQUIRED)
 add_executable(trav_planning_benchmarks PlanningBenchmarks.cpp)
 target_link_libraries(trav_planning_benchmarks PRIVATE trav_plugin trav_planners trav_io benchmark::benchmark trav_warnings)
 target_compile_definitions(trav_planning_benchmarks PRIVATE TRAV_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+
+# trav::learning: inference time on one 300 x 300 BEV, training throughput, peak RSS (a timed program).
+if(TARGET trav_learning)
+  add_executable(trav_learning_benchmark LearningBenchmark.cpp)
+  target_link_libraries(trav_learning_benchmark PRIVATE trav_learning trav_warnings opencv_core opencv_imgcodecs)
+  target_include_directories(trav_learning_benchmark PRIVATE ${PROJECT_SOURCE_DIR}/tests)
+endif()

@@ -150,6 +150,41 @@ namespace trav
         }
     }
 
+    TEST_F(CliTest, BenchSetsPlannerParametersThroughTheirParamSet)
+    {
+        const std::string bench = "bench --map " + map_ + " --planners hybrid_astar --query '5,25,0;35,25,0' "
+                                  "--space reeds_shepp --turning-radius 4 --time 5 --out " + out();
+        const Outcome outcome = runCommand(bench + " --planner-param heuristic_weight=2.5 "
+                                                   "--planner-param hybrid_astar.acceptance_factor=1.1");
+        ASSERT_EQ(outcome.exit_code, 0) << outcome.output;
+        // OMPL's Benchmark logs each planner's parameters: the overrides must be what it ran with.
+        std::ifstream log_file(out() + "/map_q0.log");
+        const std::string log((std::istreambuf_iterator<char>(log_file)), std::istreambuf_iterator<char>());
+        EXPECT_NE(log.find("heuristic_weight = 2.5"), std::string::npos) << log.substr(0, 2000);
+        EXPECT_NE(log.find("acceptance_factor = 1.1"), std::string::npos) << log.substr(0, 2000);
+        fs::remove_all(out());
+
+        const struct
+        {
+            std::string arguments;
+            std::string expected;
+        } cases[] = {
+            {" --planner-param no_such_param=1", "no_such_param"},
+            {" --planner-param no_such_param=1", "heuristic_weight"},  // lists the planner's parameters
+            {" --planner-param heuristic_weight", "NAME=VALUE"},
+            {" --planner-param heuristic_weight=0.5", "rejects"},    // the setter keeps the old value
+            {" --planner-param heuristic_weight=abc", "heuristic_weight"},
+            {" --planner-param rrtstar.range=1", "not benchmarked"},
+        };
+        for (const auto &c : cases)
+        {
+            const Outcome bad = runCommand(bench + c.arguments);
+            EXPECT_EQ(bad.exit_code, 2) << c.arguments << "\n" << bad.output;
+            EXPECT_NE(bad.output.find(c.expected), std::string::npos) << c.arguments << "\n" << bad.output;
+            EXPECT_FALSE(outputWritten()) << c.arguments;
+        }
+    }
+
     TEST_F(CliTest, EmbeddingExampleRunsOnARecordedMap)
     {
         const std::string command = std::string(TRAV_EMBED_EXAMPLE) + " " + map_ + " 5 25 0 35 25 0 > " +

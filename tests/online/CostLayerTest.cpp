@@ -13,6 +13,7 @@
 #include <gtest/gtest.h>
 #include <torch/torch.h>
 
+#include <cstdlib>
 #include <memory>
 
 namespace trav::online
@@ -30,7 +31,7 @@ namespace trav::online
                 sim::SimulationOptions options;
                 options.scenario = sim::Scenario::OffroadSummer;
                 options.seed = 5;
-                options.frames = 6;
+                options.frames = 30;  // ~3 s: the wheels reach ground the fused BEV observed earlier
                 sim::simulateDrive(options, folder_->file("drive"));
                 torch::manual_seed(1);
                 learning::NetworkConfig config;
@@ -49,6 +50,7 @@ namespace trav::online
                 CostLayerOptions options;
                 options.bev.rows = options.bev.cols = kCells;
                 options.map.cells = kCells;
+                options.obstacles.ray_cast_free_space = std::getenv("RAYCAST") != nullptr;
                 return options;
             }
             static std::string file(const std::string &name)
@@ -81,7 +83,11 @@ namespace trav::online
                                           });
             CostLayerFrame last;
             for (const drive::Frame &frame : drive.frames())
+            {
                 last = costs.update(liveFrame(drive, frame));
+                std::cout << frame.stem << ": " << cv::countNonZero(last.wheel_cells) << " wheel cells, "
+                          << last.prototypes << " prototypes, " << last.timings.total_ms << " ms (obstacles " << last.timings.obstacles_ms << ", bev " << last.timings.bev_ms << ", inference " << last.timings.inference_ms << ")\n";
+            }
             ASSERT_NE(layer.latest(), nullptr);
             EXPECT_EQ(layer.latest()->version, drive.frames().size());
             EXPECT_DOUBLE_EQ(layer.latest()->stamp, drive.frames().back().stamp);
@@ -114,7 +120,7 @@ namespace trav::online
             EXPECT_FALSE(result.published);
             EXPECT_FALSE(result.has_pose);
             ASSERT_FALSE(result.notes.empty());
-            EXPECT_NE(result.notes.back().find("no pose"), std::string::npos);
+            EXPECT_NE(result.notes.front().find("no pose"), std::string::npos) << result.notes.front();
 
             frame = liveFrame(drive, drive.frames()[1]);
             frame.sweep = drive::PointCloud();

@@ -3,5 +3,5 @@ trav_add_test(trav_plugin_tests
   LIBS trav::plugin)
 # Hybrid-A*'s precomputed primitives against the plugin's objective and motion validator (a private helper
 # of trav::planners, hence its source folder).
-trav_add_test(trav_plugin_planner_tests SOURCES PrimitiveFastPathTest.cpp LIBS trav::plugin trav::planners)
+trav_add_test(trav_plugin_planner_tests SOURCES PrimitiveFastPathTest.cpp FootprintHeuristicTest.cpp LIBS trav::plugin trav::planners)
 target_include_directories(trav_plugin_planner_tests PRIVATE ${PROJECT_SOURCE_DIR}/planners/src)

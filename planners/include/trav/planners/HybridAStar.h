@@ -49,7 +49,11 @@ namespace trav::planners
     /// end cells, so it stays below any continuous path's cost (up to the grid's own discretisation). It runs
     /// lazily (nav2's trick): each solve starts it at the goal aimed at the start, and a query of an
     /// unsettled cell resumes it re-aimed at that cell; a 40 m query on a 300 x 300 grid settles a few
-    /// thousand cells. A state whose cell the grid cannot connect to the goal (blocked cells) has no valid
+    /// thousand cells. The grid's blocked cells are the objective's: trav's TraversabilityObjective
+    /// erodes the free space by the disc every valid footprint contains about the reference point
+    /// (PlanningMap::planarCostGrid(); the inscribed-radius inflation of Dolgov et al. 2008 and nav2's Smac
+    /// Hybrid-A*), so the bound sees passages too narrow for the body. A state whose cell the grid cannot
+    /// connect to the goal (blocked cells) has no valid
     /// path: it is still searched, after all others, for approximate solutions. With heuristic_weight 1
     /// both terms are admissible.
     ///
@@ -76,7 +80,7 @@ namespace trav::planners
     /// of 2 s runs with weight 1 and acceptance 1, the paths cost on average 1.6 % (SE2), 0.8 % (Dubins)
     /// and 2.8 % (Reeds-Shepp) more (at worst 8 %, 4 %, 17 %), for a median solve time of 1.5 / 2.4 /
     /// 4.9 ms on the 2-core development machine. non_straight_penalty 1.05 raises a path's cost by at most
-    /// 5 % (only turns pay it); reverse_penalty 2 only applies where reversing is possible. Use
+    /// 5 % (only turns pay it); reverse_penalty (1.2) only applies where reversing is possible. Use
     /// 1 / 1 / 1 / 1 / 0 (weight, acceptance, non-straight, reverse, direction change) for optimal paths.
     ///
     /// **Conventions.** solve() checks the termination condition every 8 expansions (and inside long 2D
@@ -96,7 +100,7 @@ namespace trav::planners
     /// | curvature_count | 1 | arcs per side and direction (1..16) |
     /// | step_length | 0 | primitive step [m]; 0 = sqrt(2) cell_size (1 + 1e-4); shorter values are raised to that |
     /// | non_straight_penalty | 1.05 | factor (>= 1) on arc costs |
-    /// | reverse_penalty | 2.0 | factor (>= 1) on reverse costs (Reeds-Shepp) |
+    /// | reverse_penalty | 1.2 | factor (>= 1) on reverse costs (Reeds-Shepp); 2 (nav2 Smac's) floods the search: docs/BENCHMARKS.md |
     /// | direction_change_penalty | 0.0 | cost (>= 0) added per change between forward and reverse |
     /// | heuristic_weight | 1.5 | weight (>= 1) of the heuristic in the search order |
     /// | acceptance_factor | 1.2 | (>= 1) how far above the smallest open key a goal connection may be and end the search |
@@ -257,7 +261,7 @@ namespace trav::planners
         unsigned int curvature_count_ = 1;
         double step_length_ = 0.0;
         double non_straight_penalty_ = 1.05;
-        double reverse_penalty_ = 2.0;
+        double reverse_penalty_ = 1.2;
         double direction_change_penalty_ = 0.0;
         double heuristic_weight_ = 1.5;
         double acceptance_factor_ = 1.2;

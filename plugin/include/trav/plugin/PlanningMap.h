@@ -77,7 +77,14 @@ namespace trav::plugin
             return state_cost_;
         }
         /// \brief The state-cost lower bound per cell for grid heuristics, +inf where no valid state can
-        /// have its reference point (within referenceDepth() of an obstacle cell).
+        /// have its reference point: the free space eroded by the footprint (the inscribed-radius inflation
+        /// of Dolgov et al. 2008 and of nav2's Smac planners, for the reference point rather than the body
+        /// centre). Every valid footprint contains the disc of radius rho = referenceDepth() about the
+        /// reference point, so a cell is blocked when its centre's distance to the nearest blocked cell
+        /// centre is below rho + (1/2 - 1/sqrt(2)) x resolution, and, where the world off the map is blocked
+        /// (UnknownPolicy::Forbid), when its centre is closer than rho - resolution / 2 to the map's edge
+        /// (the proof is in the implementation). Sound: no valid pose has its reference point in a blocked
+        /// cell, so the grid's connectivity never hides a reachable goal.
         curves::PlanarCostGrid planarCostGrid() const;
         /// @}
 

@@ -1,0 +1,40 @@
+# trav train on a CPU: the paper's losses and schedule shape, shrunk to run in minutes on a few cores.
+# Read by trav::learning::loadTrainingConfig (include/trav/learning/TrainingConfig.h documents every field).
+#   trav train --data BEV_DIR... --config configs/cpu.yaml --out MODEL_DIR
+# Differences from configs/paper.yaml: ResNet-18 at half width, 8 epochs of at most 25 batches, E = 4,
+# smaller K-means levels and queues, fewer pixels per batch, a larger learning rate for the short run.
+network:
+  backbone: resnet18
+  input_channels: rgb
+  feature_dim: 16
+  base_width: 32
+  bev_rows: 300
+  bev_cols: 300
+  resolution: 0.2
+loss:
+  tau: 0.05
+  sigma: 0.1
+  negative_prototypes: 16
+  cluster_counts: [10, 20, 50]
+  min_samples_per_prototype: 4
+  queue_capacity: 4096
+  kmeans_iterations: 10
+  recluster_every_steps: 25
+  pixels_per_class: 256
+  warmup_epochs: 4
+augmentation:
+  flips: true
+  rotations: true
+  brightness: 0.2
+  contrast: 0.2
+training:
+  epochs: 8
+  batch_size: 4
+  learning_rate: 5.0e-4
+  poly_power: 0.9
+  weight_decay: 0.0
+  train_fraction: 0.6
+  seed: 1
+  max_steps_per_epoch: 25
+  checkpoint_every_epochs: 1
+  threads: 0

@@ -1,0 +1,77 @@
+// trav train: learns the traversability network (method paper, section III-C) from BEV folders written by
+// `trav bev`; writes a model folder (model.yaml + weights.pt), losses.csv, loss_curve.png and a checkpoint.
+#include "../app/CliSupport.h"
+#include "Commands.h"
+
+#include "trav/learning/Trainer.h"
+#include "trav/learning/TrainingConfig.h"
+
+#include <cstdio>
+#include <iostream>
+#include <memory>
+#include <string>
+#include <vector>
+
+namespace trav::app
+{
+    namespace
+    {
+        struct TrainCommandOptions
+        {
+            std::vector<std::string> data;
+            std::string config;
+            std::string out;
+            std::string device = "cpu";
+            bool resume = false;
+        };
+
+        std::string progressNote(const learning::TrainingProgress &p)
+        {
+            char note[256];
+            std::snprintf(note, sizeof note,
+                          "epoch %d/%d  L %.4f = contrast %.4f + %.2f (cluster %.4f + unlabel %.4f)  %.2f BEV/s  ETA %.0f s",
+                          p.epoch + 1, p.epochs, p.loss, p.l_contrast, p.lambda, p.l_cluster, p.l_unlabel,
+                          p.bevs_per_second, p.eta_s);
+            return note;
+        }
+
+        int runTrain(const TrainCommandOptions &cli)
+        {
+            const learning::TrainingConfig config = learning::loadTrainingConfig(cli.config);
+            createDirectories(cli.out);
+            learning::Trainer trainer(config, cli.data, cli.out, cli.device);
+            std::unique_ptr<ProgressBar> bar;
+            const learning::TrainingResult result = trainer.run(cli.resume, [&](const learning::TrainingProgress &p) {
+                if (!bar)  // the first report says how many steps this run has left
+                    bar = std::make_unique<ProgressBar>("train", static_cast<std::size_t>(p.steps - p.step + 1));
+                bar->advance(1, progressNote(p));
+            });
+            if (bar)
+                bar->finish();
+            if (result.diverged)
+            {
+                std::cerr << "trav train: " << result.message << "\n";
+                return kExitNoSolution;
+            }
+            std::cout << result.message << ", " << result.bevs_per_second << " BEVs/s; model in " << result.model_dir
+                      << "\n";
+            return kExitSuccess;
+        }
+    }  // namespace
+
+    void addTrainCommand(CLI::App &app, CommandRunner &run)
+    {
+        auto options = std::make_shared<TrainCommandOptions>();
+        CLI::App *command = app.add_subcommand(
+            "train", "learn the traversability features (section III-C) from BEV folders; writes a model folder");
+        command->add_option("--data", options->data, "BEV folder(s) written by `trav bev --out`; repeat for several")
+            ->required();
+        command->add_option("--config", options->config, "training config (configs/paper.yaml, configs/cpu.yaml)")
+            ->required();
+        command->add_option("--out", options->out, "model folder (model.yaml, weights.pt, losses.csv, checkpoint/)")
+            ->required();
+        command->add_option("--device", options->device, "cpu, cuda or cuda:N")->capture_default_str();
+        command->add_flag("--resume", options->resume, "continue from MODEL_DIR/checkpoint with the same config");
+        command->callback([options, &run] { run = [options] { return runTrain(*options); }; });
+    }
+}  // namespace trav::app

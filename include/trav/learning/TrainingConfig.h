@@ -1,0 +1,82 @@
+#pragma once
+/// \file
+/// \brief Every setting of a training run (method paper, section III-C and Implementation Details), and
+/// its YAML file (configs/paper.yaml, configs/cpu.yaml document each field).
+
+#include "trav/learning/NetworkConfig.h"
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+namespace trav::learning
+{
+    /// \brief The losses of eq. 5-12 and their machinery.
+    struct LossConfig
+    {
+        double tau = 0.05;  ///< temperature of eq. 5 and 7 (paper: 0.05), > 0
+        /// \brief PSA perturbation sigma of eq. 10 (> 0 ... <= 10; not given in the paper; 0.1 is small
+        /// against the unit features).
+        double sigma = 0.1;
+        /// \brief r of eq. 7: negative prototypes sampled from the other class per level (>= 1; not given in
+        /// the paper; all of them when a level has fewer).
+        int negative_prototypes = 32;
+        /// \brief k of the M clusterings of eq. 6 (paper: 50, 100, 500), each >= 1, scaled down for small
+        /// queues (scaledClusterCounts()).
+        std::vector<int> cluster_counts = {50, 100, 500};
+        /// \brief A level gets at most queue size / this prototypes (>= 1).
+        int min_samples_per_prototype = 4;
+        int queue_capacity = 8192;           ///< rows of Q_trav and of Q_untrav (>= 1)
+        int kmeans_iterations = 20;          ///< Lloyd iterations per clustering (>= 1)
+        int recluster_every_steps = 100;     ///< the prototypes are recomputed from the queues this often (>= 1)
+        /// \brief At most this many pixels of each class (traversable, non-traversable, unlabelled) are
+        /// sampled per batch (>= 2): bounds memory (eq. 5 is N x N).
+        int pixels_per_class = 512;
+        /// \brief E of lambda = min(1, epoch / E) (paper: 60 = the epochs); 0 = lambda 1 from the start.
+        int warmup_epochs = 60;
+
+        std::string validate() const;
+    };
+
+    /// \brief Augmentation that respects the BEV: flips and 90-degree turns move image and labels together
+    /// (a turn only on square BEVs); colour jitter changes R, G, B only (coloured cells; geometry untouched).
+    struct AugmentationConfig
+    {
+        bool flips = true;        ///< random left-right and up-down flips
+        bool rotations = true;    ///< random turns by 0, 90, 180, 270 degrees
+        double brightness = 0.2;  ///< RGB scaled by a factor in [1 - b, 1 + b], b in [0, 1)
+        double contrast = 0.2;    ///< RGB spread about its mean scaled by [1 - c, 1 + c], c in [0, 1)
+
+        std::string validate() const;
+    };
+
+    /// \brief A training run.
+    struct TrainingConfig
+    {
+        NetworkConfig network;
+        LossConfig loss;
+        AugmentationConfig augmentation;
+        int epochs = 60;                ///< paper: 60 (>= 1)
+        int batch_size = 4;             ///< paper: 4 (>= 1)
+        double learning_rate = 1e-4;    ///< Adam's initial rate (paper: 1e-4), > 0
+        /// \brief Polynomial decay: lr = lr0 (1 - step / steps)^power (>= 0; 0 = constant).
+        double poly_power = 0.9;
+        double weight_decay = 0.0;      ///< Adam's L2 penalty (>= 0)
+        double train_fraction = 0.6;    ///< the first 60 % of each folder's frames in time order train (0, 1)
+        std::uint64_t seed = 1;         ///< weights, shuffling, sampling and augmentation follow from it
+        /// \brief Batches per epoch at most (0 = all training frames): bounds CPU runs.
+        int max_steps_per_epoch = 0;
+        int checkpoint_every_epochs = 1;  ///< >= 1; the last epoch always writes one
+        int threads = 0;                  ///< intra-op CPU threads (0 = LibTorch's default)
+
+        std::string validate() const;
+    };
+
+    /// \brief Reads a YAML config: sections `network`, `loss`, `augmentation`, `training` with the fields of
+    /// the structs above (training: the TrainingConfig scalars); a missing field keeps its default.
+    /// \throws InputError naming the file and field: unreadable / malformed YAML, an unknown section or
+    /// field (typos are errors), a wrong value, or a config that does not validate.
+    TrainingConfig loadTrainingConfig(const std::string &path);
+    /// \brief The YAML of a config, readable by loadTrainingConfig() (written beside a trained model).
+    std::string toYaml(const TrainingConfig &config);
+}  // namespace trav::learning

@@ -1,0 +1,55 @@
+#pragma once
+/// \file
+/// \brief Private: atomic file writes for trav::learning (temporary file in the target's folder + rename),
+/// the same contract as trav::io::writeFileAtomically (include/trav/io/AtomicFile.h), re-implemented here
+/// because trav::learning builds without trav::io.
+
+#include "trav/core/Error.h"
+
+#include <unistd.h>
+
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <functional>
+#include <string>
+
+namespace trav::learning
+{
+    /// \brief Calls `writer(temp_path)` (a temporary beside `path`, keeping its extension), then renames it
+    /// over `path`. On any failure the temporary is removed and `path` is untouched.
+    /// \throws InputError naming the path; whatever the writer throws.
+    inline void writeAtomically(const std::string &path, const std::function<void(const std::string &)> &writer)
+    {
+        namespace fs = std::filesystem;
+        const fs::path target(path);
+        const fs::path temp = target.parent_path() /
+                              (".tmp-" + std::to_string(::getpid()) + "-" + target.filename().string());
+        try
+        {
+            writer(temp.string());
+            std::error_code error;
+            fs::rename(temp, target, error);
+            if (error)
+                throw InputError(path + ": cannot write (rename failed: " + error.message() + ")");
+        }
+        catch (...)
+        {
+            std::error_code ignored;
+            fs::remove(temp, ignored);
+            throw;
+        }
+    }
+
+    /// \brief writeAtomically() of a text.
+    inline void writeTextAtomically(const std::string &path, const std::string &text)
+    {
+        writeAtomically(path, [&](const std::string &temp) {
+            std::ofstream out(temp, std::ios::binary | std::ios::trunc);
+            out << text;
+            out.flush();
+            if (!out)
+                throw InputError(path + ": cannot write");
+        });
+    }
+}  // namespace trav::learning

@@ -1,0 +1,265 @@
+#include "trav/learning/ModelFiles.h"
+
+#include "trav/learning/DeviceSelection.h"
+#include "trav/learning/TraversabilityModel.h"
+
+#include "AtomicWrite.h"
+#include "FileHash.h"
+
+#include "trav/core/Error.h"
+
+#include <ATen/ATen.h>
+#include <c10/core/InferenceMode.h>
+#include <torch/cuda.h>
+#include <torch/serialize/input-archive.h>
+#include <torch/serialize/output-archive.h>
+#include <torch/version.h>
+#include <yaml-cpp/yaml.h>
+
+#include <filesystem>
+#include <sstream>
+
+namespace trav::learning
+{
+    namespace fs = std::filesystem;
+
+    namespace
+    {
+        template <typename T>
+        T field(const YAML::Node &node, const char *key, const std::string &file)
+        {
+            const YAML::Node value = node[key];
+            if (!value)
+                throw InputError(file + ": missing field '" + key + "'");
+            try
+            {
+                return value.as<T>();
+            }
+            catch (const YAML::Exception &)
+            {
+                throw InputError(file + ": field '" + key + "' has a wrong value '" +
+                                 (value.IsScalar() ? value.Scalar() : std::string("(not a scalar)")) + "'");
+            }
+        }
+
+        std::string sizesText(const at::Tensor &t)
+        {
+            std::ostringstream text;
+            text << t.sizes();
+            return text.str();
+        }
+    }  // namespace
+
+    c10::Device selectDevice(const std::string &name, const std::string &what)
+    {
+        if (name == "cpu")
+            return c10::Device(c10::kCPU);
+        if (name.rfind("cuda", 0) != 0)
+            throw InputError(what + ": unknown device '" + name + "' (choices: cpu, cuda, cuda:N)");
+        c10::Device device(c10::kCPU);
+        try
+        {
+            device = c10::Device(name);
+        }
+        catch (const c10::Error &)
+        {
+            throw InputError(what + ": malformed device '" + name + "' (choices: cpu, cuda, cuda:N)");
+        }
+        if (!torch::cuda::is_available())
+            throw InputError(what + ": '" + name + "' asked for, but this LibTorch (" + TORCH_VERSION +
+                             ") sees no CUDA device");
+        if (device.has_index() && device.index() >= static_cast<int>(torch::cuda::device_count()))
+            throw InputError(what + ": '" + name + "': only " + std::to_string(torch::cuda::device_count()) +
+                             " CUDA device(s)");
+        return device;
+    }
+
+    void saveModel(TraversabilityNet &net, const std::string &dir)
+    {
+        std::error_code error;
+        fs::create_directories(dir, error);
+        if (error)
+            throw InputError(dir + ": cannot create the model folder (" + error.message() + ")");
+        const std::string weights = (fs::path(dir) / kModelWeightsFile).string();
+        writeAtomically(weights, [&](const std::string &temp) {
+            torch::serialize::OutputArchive archive;
+            at::NoGradGuard no_grad;
+            for (const auto &p : net->named_parameters())
+                archive.write(p.key(), p.value().detach().to(at::kCPU));
+            for (const auto &b : net->named_buffers())
+                archive.write(b.key(), b.value().detach().to(at::kCPU), /*is_buffer=*/true);
+            try
+            {
+                archive.save_to(temp);
+            }
+            catch (const c10::Error &e)
+            {
+                throw InputError(weights + ": cannot write (" + e.what_without_backtrace() + ")");
+            }
+        });
+        const NetworkConfig &c = net->config();
+        YAML::Emitter yaml;
+        yaml.SetDoublePrecision(15);  // 0.2 stays 0.2 and reads back to the same double
+        yaml << YAML::Comment("trav traversability model (trav::learning); weights in " + std::string(kModelWeightsFile));
+        yaml << YAML::BeginMap;
+        yaml << YAML::Key << "format" << YAML::Value << kModelFormat;
+        yaml << YAML::Key << "backbone" << YAML::Value << toString(c.backbone);
+        yaml << YAML::Key << "input_channels" << YAML::Value << toString(c.channels);
+        yaml << YAML::Key << "channel_names" << YAML::Value << YAML::Flow << channelNames(c.channels);
+        yaml << YAML::Key << "feature_dim" << YAML::Value << c.feature_dim;
+        yaml << YAML::Key << "base_width" << YAML::Value << c.base_width;
+        yaml << YAML::Key << "bev_rows" << YAML::Value << c.bev_rows;
+        yaml << YAML::Key << "bev_cols" << YAML::Value << c.bev_cols;
+        yaml << YAML::Key << "resolution" << YAML::Value << c.resolution;
+        yaml << YAML::Key << "weights" << YAML::Value << kModelWeightsFile;
+        yaml << YAML::Key << "weights_bytes" << YAML::Value << static_cast<unsigned long long>(fs::file_size(weights));
+        yaml << YAML::Key << "weights_fnv1a64" << YAML::Value << fnv1a64File(weights);
+        yaml << YAML::Key << "torch_version" << YAML::Value << TORCH_VERSION;
+        yaml << YAML::EndMap;
+        writeTextAtomically((fs::path(dir) / kModelConfigFile).string(), std::string(yaml.c_str()) + "\n");
+    }
+
+    NetworkConfig readModelConfig(const std::string &dir)
+    {
+        const std::string file = (fs::path(dir) / kModelConfigFile).string();
+        if (!fs::is_regular_file(file))
+            throw InputError(file + ": missing (not a trav model folder)");
+        YAML::Node root;
+        try
+        {
+            root = YAML::LoadFile(file);
+        }
+        catch (const YAML::Exception &e)
+        {
+            throw InputError(file + ": malformed YAML (" + e.what() + ")");
+        }
+        if (!root.IsMap())
+            throw InputError(file + ": not a YAML map");
+        const auto format = field<std::string>(root, "format", file);
+        if (format != kModelFormat)
+            throw InputError(file + ": format '" + format + "' is not " + kModelFormat);
+        NetworkConfig config;
+        config.backbone = parseBackbone(field<std::string>(root, "backbone", file), file + ": backbone");
+        config.channels = parseInputChannels(field<std::string>(root, "input_channels", file), file + ": input_channels");
+        config.feature_dim = field<int>(root, "feature_dim", file);
+        config.base_width = field<int>(root, "base_width", file);
+        config.bev_rows = field<int>(root, "bev_rows", file);
+        config.bev_cols = field<int>(root, "bev_cols", file);
+        config.resolution = field<double>(root, "resolution", file);
+        throwIfInvalid(config, file);
+        return config;
+    }
+
+    TraversabilityNet loadNetwork(const std::string &dir, const c10::Device &device)
+    {
+        const NetworkConfig config = readModelConfig(dir);
+        const std::string yaml_file = (fs::path(dir) / kModelConfigFile).string();
+        const YAML::Node root = YAML::LoadFile(yaml_file);
+        const std::string weights = (fs::path(dir) / kModelWeightsFile).string();
+        if (!fs::is_regular_file(weights))
+            throw InputError(weights + ": missing");
+        const auto bytes = field<unsigned long long>(root, "weights_bytes", yaml_file);
+        if (fs::file_size(weights) != bytes)
+            throw InputError(weights + ": truncated or corrupted (" + std::to_string(fs::file_size(weights)) +
+                             " bytes, model.yaml says " + std::to_string(bytes) + ")");
+        if (fnv1a64File(weights) != field<std::string>(root, "weights_fnv1a64", yaml_file))
+            throw InputError(weights + ": corrupted (its hash differs from model.yaml's)");
+
+        TraversabilityNet net(config);
+        torch::serialize::InputArchive archive;
+        try
+        {
+            archive.load_from(weights, c10::Device(c10::kCPU));
+        }
+        catch (const c10::Error &e)
+        {
+            throw InputError(weights + ": unreadable (" + e.what_without_backtrace() + ")");
+        }
+        at::NoGradGuard no_grad;
+        const auto copyInto = [&](const std::string &name, at::Tensor &target, bool is_buffer) {
+            at::Tensor stored;
+            bool found = false;
+            try
+            {
+                found = archive.try_read(name, stored, is_buffer);
+            }
+            catch (const c10::Error &e)
+            {
+                throw InputError(weights + ": unreadable tensor '" + name + "' (" + e.what_without_backtrace() + ")");
+            }
+            if (!found)
+                throw InputError(weights + ": has no tensor '" + name + "' (weights of another network than model.yaml's)");
+            if (!stored.sizes().equals(target.sizes()))
+                throw InputError(weights + ": tensor '" + name + "' is " + sizesText(stored) + ", the network of model.yaml needs " +
+                                 sizesText(target));
+            target.copy_(stored);
+        };
+        for (auto &p : net->named_parameters())
+            copyInto(p.key(), p.value(), false);
+        for (auto &b : net->named_buffers())
+            copyInto(b.key(), b.value(), true);
+        net->to(device);
+        net->eval();
+        return net;
+    }
+
+    // --- TraversabilityModel --------------------------------------------------------------------------------
+    std::string InferenceOptions::validate() const
+    {
+        if (device != "cpu" && device.rfind("cuda", 0) != 0)
+            return "device: must be cpu, cuda or cuda:N, got " + device;
+        return "";
+    }
+
+    TraversabilityModel::TraversabilityModel(TraversabilityNet net, const InferenceOptions &options,
+                                             const c10::Device &device)
+        : net_(std::move(net)), config_(net_->config()), options_(options), device_(device)
+    {
+    }
+
+    TraversabilityModel TraversabilityModel::load(const std::string &dir, const InferenceOptions &options)
+    {
+        throwIfInvalid(options, "inference options");
+        const c10::Device device = selectDevice(options.device, "inference options: device");
+        TraversabilityNet net = loadNetwork(dir, device);
+        if (options.fuse_batch_norm)
+            net->fuseBatchNorm();
+        return TraversabilityModel(std::move(net), options, device);
+    }
+
+    at::Tensor TraversabilityModel::features(const at::Tensor &bev) const
+    {
+        const bool single = bev.dim() == 3;
+        if (!single && bev.dim() != 4)
+            throw InputError("TraversabilityModel: BEV must be [C, H, W] or [B, C, H, W], got " +
+                             std::to_string(bev.dim()) + " dimensions");
+        const int64_t c = bev.size(single ? 0 : 1), h = bev.size(single ? 1 : 2), w = bev.size(single ? 2 : 3);
+        if (c != config_.inputChannels() || h != config_.bev_rows || w != config_.bev_cols)
+            throw InputError("TraversabilityModel: BEV is " + std::to_string(c) + " x " + std::to_string(h) + " x " +
+                             std::to_string(w) + ", the model takes " + std::to_string(config_.inputChannels()) +
+                             " (" + toString(config_.channels) + ") x " + std::to_string(config_.bev_rows) + " x " +
+                             std::to_string(config_.bev_cols));
+        c10::InferenceMode guard;
+        at::Tensor x = bev.to(device_, at::kFloat);
+        if (single)
+            x = x.unsqueeze(0);
+        if (options_.channels_last)
+            x = x.contiguous(at::MemoryFormat::ChannelsLast);
+        at::Tensor y = net_->forward(x);
+        y = y.contiguous();
+        return single ? y.squeeze(0) : y;
+    }
+
+    void TraversabilityModel::requireBev(int rows, int cols, double resolution, InputChannels channels) const
+    {
+        if (rows != config_.bev_rows || cols != config_.bev_cols || std::abs(resolution - config_.resolution) > 1e-9 ||
+            channels != config_.channels)
+        {
+            std::ostringstream text;
+            text << "model trained on BEVs of " << config_.bev_rows << " x " << config_.bev_cols << " cells of "
+                 << config_.resolution << " m with " << toString(config_.channels) << " channels, given " << rows
+                 << " x " << cols << " cells of " << resolution << " m with " << toString(channels);
+            throw InputError(text.str());
+        }
+    }
+}  // namespace trav::learning

@@ -1,0 +1,395 @@
+#include "trav/learning/Trainer.h"
+
+#include "trav/learning/BevDataset.h"
+#include "trav/learning/ContrastiveLosses.h"
+#include "trav/learning/DeviceSelection.h"
+#include "trav/learning/FeatureQueue.h"
+#include "trav/learning/KMeans.h"
+#include "trav/learning/ModelFiles.h"
+#include "trav/learning/TraversabilityNet.h"
+
+#include "AtomicWrite.h"
+#include "LossCurve.h"
+
+#include "trav/core/Error.h"
+
+#include <ATen/ATen.h>
+#include <ATen/Parallel.h>
+#include <torch/optim/adam.h>
+#include <torch/serialize.h>
+#include <yaml-cpp/yaml.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <iomanip>
+#include <random>
+#include <sstream>
+
+namespace trav::learning
+{
+    namespace fs = std::filesystem;
+
+    namespace
+    {
+        constexpr const char *kCheckpointDir = "checkpoint";
+        constexpr const char *kOptimizerFile = "optimizer.pt";
+        constexpr const char *kStateFile = "state.yaml";
+        constexpr const char *kLossesFile = "losses.csv";
+
+        /// One row of losses.csv.
+        struct StepLog
+        {
+            int epoch = 0;
+            std::int64_t step = 0;
+            double lambda = 0, l_contrast = 0, l_cluster = 0, l_unlabel = 0, loss = 0, lr = 0;
+        };
+
+        std::string lossesCsv(const std::vector<StepLog> &log)
+        {
+            std::ostringstream csv;
+            csv << "epoch,step,lambda,l_contrast,l_cluster,l_unlabel,loss,lr\n" << std::setprecision(9);
+            for (const auto &s : log)
+                csv << s.epoch << "," << s.step << "," << s.lambda << "," << s.l_contrast << "," << s.l_cluster << ","
+                    << s.l_unlabel << "," << s.loss << "," << s.lr << "\n";
+            return csv.str();
+        }
+
+        std::vector<StepLog> readLossesCsv(const std::string &path)
+        {
+            std::vector<StepLog> log;
+            std::ifstream in(path);
+            std::string line;
+            if (!std::getline(in, line))
+                return log;
+            while (std::getline(in, line))
+            {
+                StepLog s;
+                char comma = 0;
+                std::istringstream row(line);
+                row >> s.epoch >> comma >> s.step >> comma >> s.lambda >> comma >> s.l_contrast >> comma >> s.l_cluster >>
+                    comma >> s.l_unlabel >> comma >> s.loss >> comma >> s.lr;
+                if (!row.fail())
+                    log.push_back(s);
+            }
+            return log;
+        }
+
+        /// Flips / turns (image and label together) and colour jitter (RGB only, coloured cells only).
+        void augment(BevSample &sample, const AugmentationConfig &a, std::mt19937_64 &rng)
+        {
+            std::uniform_real_distribution<double> unit(0.0, 1.0);
+            if (a.flips && unit(rng) < 0.5)
+            {
+                sample.input = at::flip(sample.input, {2});
+                sample.label = at::flip(sample.label, {1});
+            }
+            if (a.flips && unit(rng) < 0.5)
+            {
+                sample.input = at::flip(sample.input, {1});
+                sample.label = at::flip(sample.label, {0});
+            }
+            if (a.rotations)
+            {
+                const bool square = sample.input.size(1) == sample.input.size(2);
+                const int turns = square ? static_cast<int>(rng() % 4) : 2 * static_cast<int>(rng() % 2);
+                if (turns != 0)
+                {
+                    sample.input = at::rot90(sample.input, turns, {1, 2});
+                    sample.label = at::rot90(sample.label, turns, {0, 1});
+                }
+            }
+            if (a.brightness > 0.0 || a.contrast > 0.0)
+            {
+                const double brightness = 1.0 + a.brightness * (2.0 * unit(rng) - 1.0);
+                const double contrast = 1.0 + a.contrast * (2.0 * unit(rng) - 1.0);
+                at::Tensor rgb = sample.input.slice(0, 0, 3);
+                const at::Tensor coloured = rgb.sum(0, true).gt(0).to(rgb.scalar_type());
+                const double count = std::max(1.0, coloured.sum().item<double>() * 3.0);
+                const double mean = (rgb * coloured).sum().item<double>() / count;
+                at::Tensor jittered = ((rgb - mean) * contrast + mean) * brightness;
+                sample.input = sample.input.clone();
+                sample.input.slice(0, 0, 3).copy_(jittered.clamp(0.0, 1.0) * coloured);
+            }
+            sample.input = sample.input.contiguous();
+            sample.label = sample.label.contiguous();
+        }
+
+        /// Up to `most` rows of `features` [P, D] where `mask` [P] holds, drawn without replacement.
+        at::Tensor samplePixels(const at::Tensor &features, const at::Tensor &mask, int most, at::Generator &generator)
+        {
+            const at::Tensor ids = mask.nonzero().squeeze(1);
+            const int64_t n = ids.size(0);
+            if (n <= most)
+                return features.index_select(0, ids.to(features.device()));
+            const at::Tensor pick = at::randperm(n, generator, at::TensorOptions().dtype(at::kLong)).slice(0, 0, most);
+            return features.index_select(0, ids.index_select(0, pick).to(features.device()));
+        }
+
+        double setLearningRate(torch::optim::Adam &optimizer, double lr)
+        {
+            for (auto &group : optimizer.param_groups())
+                static_cast<torch::optim::AdamOptions &>(group.options()).lr(lr);
+            return lr;
+        }
+
+        bool sameNetwork(const NetworkConfig &a, const NetworkConfig &b)
+        {
+            return a.backbone == b.backbone && a.channels == b.channels && a.feature_dim == b.feature_dim &&
+                   a.base_width == b.base_width && a.bev_rows == b.bev_rows && a.bev_cols == b.bev_cols &&
+                   std::abs(a.resolution - b.resolution) < 1e-12;
+        }
+    }  // namespace
+
+    Trainer::Trainer(const TrainingConfig &config, const std::vector<std::string> &data_dirs, std::string out_dir,
+                     const std::string &device)
+        : config_(config), data_dirs_(data_dirs), out_dir_(std::move(out_dir)), device_(device)
+    {
+        throwIfInvalid(config_, "training config");
+        selectDevice(device_, "training device");
+        if (data_dirs_.empty())
+            throw InputError("training: no BEV folder given");
+        const BevDataset dataset(data_dirs_, config_.network);
+        const DatasetSplit split = dataset.splitByTime(config_.train_fraction);
+        train_frames_ = split.train;
+        test_frames_ = split.test;
+        if (train_frames_.empty())
+            throw InputError("training: the training part (" + std::to_string(config_.train_fraction) + " of " +
+                             std::to_string(dataset.size()) + " frames) is empty");
+    }
+
+    const std::vector<std::size_t> &Trainer::testFrames() const
+    {
+        return test_frames_;
+    }
+
+    TrainingResult Trainer::run(bool resume, const ProgressCallback &progress)
+    {
+        const auto started = std::chrono::steady_clock::now();
+        const c10::Device device = selectDevice(device_, "training device");
+        if (config_.threads > 0)
+            at::set_num_threads(config_.threads);
+        const BevDataset dataset(data_dirs_, config_.network);
+        const fs::path out(out_dir_);
+        const fs::path checkpoint = out / kCheckpointDir;
+        std::error_code error;
+        fs::create_directories(checkpoint, error);
+        if (error)
+            throw InputError(checkpoint.string() + ": cannot create (" + error.message() + ")");
+
+        // Deterministic initialisation: LibTorch's default generator draws the initial weights.
+        at::manual_seed(config_.seed);
+        TraversabilityNet net(config_.network);
+        torch::optim::Adam optimizer(net->parameters(),
+                                     torch::optim::AdamOptions(config_.learning_rate).weight_decay(config_.weight_decay));
+        int first_epoch = 0;
+        std::vector<StepLog> log;
+        if (resume)
+        {
+            const std::string state_file = (checkpoint / kStateFile).string();
+            if (!fs::is_regular_file(state_file))
+                throw InputError(state_file + ": missing: nothing to resume in " + out_dir_);
+            const NetworkConfig saved = readModelConfig(checkpoint.string());
+            if (!sameNetwork(saved, config_.network))
+                throw InputError(checkpoint.string() + ": the checkpoint's network differs from the config's; cannot resume");
+            TraversabilityNet loaded = loadNetwork(checkpoint.string(), c10::Device(c10::kCPU));
+            {
+                at::NoGradGuard no_grad;
+                auto dst = net->named_parameters();
+                for (const auto &p : loaded->named_parameters())
+                    dst[p.key()].copy_(p.value());
+                auto dst_buffers = net->named_buffers();
+                for (const auto &b : loaded->named_buffers())
+                    dst_buffers[b.key()].copy_(b.value());
+            }
+            try
+            {
+                torch::load(optimizer, (checkpoint / kOptimizerFile).string());
+                first_epoch = YAML::LoadFile(state_file)["epochs_done"].as<int>();
+            }
+            catch (const std::exception &e)
+            {
+                throw InputError(checkpoint.string() + ": unreadable checkpoint (" + e.what() + ")");
+            }
+            log = readLossesCsv((out / kLossesFile).string());
+            log.erase(std::remove_if(log.begin(), log.end(), [&](const StepLog &s) { return s.epoch >= first_epoch; }),
+                      log.end());
+        }
+        net->to(device);
+        // The optimizer's state follows the parameters (after a resume it was loaded on the CPU).
+        for (auto &state : optimizer.state())
+        {
+            auto &adam = static_cast<torch::optim::AdamParamState &>(*state.second);
+            adam.exp_avg(adam.exp_avg().to(device));
+            adam.exp_avg_sq(adam.exp_avg_sq().to(device));
+            if (adam.max_exp_avg_sq().defined())
+                adam.max_exp_avg_sq(adam.max_exp_avg_sq().to(device));
+        }
+        writeTextAtomically((out / "training.yaml").string(), toYaml(config_));
+
+        const auto batches_per_epoch = static_cast<std::int64_t>(
+            (train_frames_.size() + static_cast<std::size_t>(config_.batch_size) - 1) / static_cast<std::size_t>(config_.batch_size));
+        const std::int64_t steps_per_epoch = config_.max_steps_per_epoch > 0
+                                                 ? std::min<std::int64_t>(batches_per_epoch, config_.max_steps_per_epoch)
+                                                 : batches_per_epoch;
+        const std::int64_t total_steps = steps_per_epoch * config_.epochs;
+        std::int64_t step = steps_per_epoch * first_epoch;
+
+        const int d = config_.network.feature_dim;
+        FeatureQueue queue_trav(config_.loss.queue_capacity, d);
+        FeatureQueue queue_untrav(config_.loss.queue_capacity, d);
+        std::vector<at::Tensor> prototypes_trav, prototypes_untrav;
+        KMeansOptions kmeans_options;
+        kmeans_options.iterations = config_.loss.kmeans_iterations;
+
+        TrainingResult result;
+        result.epochs_done = first_epoch;
+        std::int64_t bevs = 0;
+        const auto run_started = std::chrono::steady_clock::now();
+        for (int epoch = first_epoch; epoch < config_.epochs; ++epoch)
+        {
+            // Everything random in an epoch follows from (seed, epoch), so a resumed run repeats it.
+            std::mt19937_64 rng(config_.seed * 1000003ull + static_cast<std::uint64_t>(epoch));
+            at::Generator generator = at::detail::createCPUGenerator(config_.seed * 7919ull + static_cast<std::uint64_t>(epoch));
+            std::vector<std::size_t> order = train_frames_;
+            std::shuffle(order.begin(), order.end(), rng);
+            const double lambda = lossWeight(epoch, config_.loss.warmup_epochs);
+            net->train();
+            for (std::int64_t b = 0; b < steps_per_epoch; ++b)
+            {
+                std::vector<at::Tensor> inputs, labels;
+                for (std::size_t i = static_cast<std::size_t>(b) * static_cast<std::size_t>(config_.batch_size);
+                     i < std::min(order.size(), static_cast<std::size_t>(b + 1) * static_cast<std::size_t>(config_.batch_size)); ++i)
+                {
+                    BevSample sample = dataset.load(order[i]);
+                    augment(sample, config_.augmentation, rng);
+                    inputs.push_back(sample.input);
+                    labels.push_back(sample.label);
+                }
+                const at::Tensor input = at::stack(inputs).to(device);
+                const at::Tensor label = at::stack(labels).reshape({-1});
+                const at::Tensor features = net->forward(input).permute({0, 2, 3, 1}).reshape({-1, d});
+                const int most = config_.loss.pixels_per_class;
+                const at::Tensor z_trav = samplePixels(features, label.eq(kLabelTraversable), most, generator);
+                const at::Tensor z_untrav = samplePixels(features, label.eq(kLabelNonTraversable), most, generator);
+                const at::Tensor z_unlabel = samplePixels(features, label.eq(kLabelUnlabelled), most, generator);
+                queue_trav.push(z_trav);
+                queue_untrav.push(z_untrav);
+                if ((prototypes_trav.empty() || step % config_.loss.recluster_every_steps == 0) && queue_trav.size() > 0 &&
+                    queue_untrav.size() > 0)
+                {
+                    // Eq. 6: M clusterings of each queue.
+                    prototypes_trav = prototypeHierarchy(queue_trav.contents(), config_.loss.cluster_counts,
+                                                         config_.loss.min_samples_per_prototype, kmeans_options, generator);
+                    prototypes_untrav = prototypeHierarchy(queue_untrav.contents(), config_.loss.cluster_counts,
+                                                           config_.loss.min_samples_per_prototype, kmeans_options, generator);
+                }
+                const double tau = config_.loss.tau;
+                const at::Tensor l_contrast = contrastLoss(z_trav, z_untrav, tau);  // eq. 5
+                at::Tensor l_cluster = l_contrast * 0.0, l_unlabel = l_contrast * 0.0;
+                if (!prototypes_trav.empty())
+                {
+                    l_cluster = clusterLoss(z_trav, z_untrav, prototypes_trav, prototypes_untrav,
+                                            config_.loss.negative_prototypes, tau, generator);  // eq. 8
+                    l_unlabel = unlabelLoss(z_unlabel, prototypes_trav, prototypes_untrav, config_.loss.sigma,
+                                            generator);  // eq. 9-11
+                }
+                const at::Tensor loss = l_contrast + lambda * (l_cluster + l_unlabel);  // eq. 12
+                StepLog entry;
+                entry.epoch = epoch;
+                entry.step = step + 1;
+                entry.lambda = lambda;
+                entry.l_contrast = l_contrast.item<double>();
+                entry.l_cluster = l_cluster.item<double>();
+                entry.l_unlabel = l_unlabel.item<double>();
+                entry.loss = loss.item<double>();
+                if (!std::isfinite(entry.loss) || !std::isfinite(entry.l_cluster) || !std::isfinite(entry.l_unlabel))
+                {
+                    std::ostringstream message;
+                    message << "training diverged at epoch " << epoch + 1 << ", step " << step + 1
+                            << ": loss = " << entry.loss << " (contrast " << entry.l_contrast << ", cluster "
+                            << entry.l_cluster << ", unlabel " << entry.l_unlabel << "); stopped, the last good checkpoint ("
+                            << result.epochs_done << " epochs) is kept in " << checkpoint.string()
+                            << "; try a smaller learning_rate";
+                    result.diverged = true;
+                    result.message = message.str();
+                    result.steps = step;
+                    result.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
+                    writeTextAtomically((out / kLossesFile).string(), lossesCsv(log));
+                    return result;
+                }
+                const double fraction = total_steps > 0 ? static_cast<double>(step) / static_cast<double>(total_steps) : 0.0;
+                entry.lr = setLearningRate(optimizer, config_.learning_rate * std::pow(1.0 - fraction, config_.poly_power));
+                optimizer.zero_grad();
+                loss.backward();
+                optimizer.step();
+                ++step;
+                bevs += input.size(0);
+                log.push_back(entry);
+                if (progress)
+                {
+                    const double elapsed = std::chrono::duration<double>(std::chrono::steady_clock::now() - run_started).count();
+                    TrainingProgress p;
+                    p.epoch = epoch;
+                    p.epochs = config_.epochs;
+                    p.step = step;
+                    p.steps = total_steps;
+                    p.lambda = lambda;
+                    p.l_contrast = entry.l_contrast;
+                    p.l_cluster = entry.l_cluster;
+                    p.l_unlabel = entry.l_unlabel;
+                    p.loss = entry.loss;
+                    p.learning_rate = entry.lr;
+                    p.bevs_per_second = elapsed > 0 ? static_cast<double>(bevs) / elapsed : 0.0;
+                    const std::int64_t done_here = step - steps_per_epoch * first_epoch;
+                    p.eta_s = done_here > 0 ? elapsed / static_cast<double>(done_here) * static_cast<double>(total_steps - step) : 0.0;
+                    progress(p);
+                }
+                result.final_loss = entry.loss;
+            }
+            result.epochs_done = epoch + 1;
+            if ((epoch + 1) % config_.checkpoint_every_epochs == 0 || epoch + 1 == config_.epochs)
+            {
+                saveModel(net, checkpoint.string());
+                const std::string optimizer_file = (checkpoint / kOptimizerFile).string();
+                writeAtomically(optimizer_file, [&](const std::string &temp) { torch::save(optimizer, temp); });
+                std::ostringstream state;
+                state << "epochs_done: " << epoch + 1 << "\nsteps_done: " << step << "\nseed: " << config_.seed << "\n";
+                writeTextAtomically((checkpoint / kStateFile).string(), state.str());
+                writeTextAtomically((out / kLossesFile).string(), lossesCsv(log));
+            }
+        }
+        net->to(c10::Device(c10::kCPU));
+        saveModel(net, out_dir_);
+        net->to(device);
+        writeTextAtomically((out / kLossesFile).string(), lossesCsv(log));
+        std::vector<LossSeries> series(4);
+        series[0].name = "L_contrast";
+        series[1].name = "L_cluster";
+        series[2].name = "L_unlabel";
+        series[3].name = "L (eq. 12)";
+        for (const auto &s : log)
+        {
+            series[0].values.push_back(s.l_contrast);
+            series[1].values.push_back(s.l_cluster);
+            series[2].values.push_back(s.l_unlabel);
+            series[3].values.push_back(s.loss);
+        }
+        writeLossCurve((out / "loss_curve.png").string(), series);
+        result.steps = step;
+        result.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
+        const double training_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - run_started).count();
+        result.bevs_per_second = training_s > 0 ? static_cast<double>(bevs) / training_s : 0.0;
+        result.model_dir = out_dir_;
+        std::ostringstream message;
+        if (first_epoch >= config_.epochs)
+            message << "nothing to train: the checkpoint already holds " << first_epoch << " of " << config_.epochs
+                    << " epochs; model rewritten";
+        else
+            message << "trained " << result.epochs_done << " epochs (" << step << " steps), final loss " << result.final_loss;
+        result.message = message.str();
+        return result;
+    }
+}  // namespace trav::learning

@@ -1,0 +1,266 @@
+#include "trav/learning/TrainingConfig.h"
+
+#include "trav/core/Error.h"
+
+#include <yaml-cpp/yaml.h>
+
+#include <cmath>
+#include <set>
+#include <sstream>
+
+namespace trav::learning
+{
+    namespace
+    {
+        template <typename T>
+        std::string problem(const std::string &field, const char *requirement, T value)
+        {
+            std::ostringstream text;
+            text << field << ": must be " << requirement << ", got " << value;
+            return text.str();
+        }
+
+        bool in(double v, double lo, double hi)
+        {
+            return std::isfinite(v) && v >= lo && v <= hi;
+        }
+
+        /// Reads the fields of one YAML section, rejecting unknown ones.
+        class Section
+        {
+        public:
+            Section(const YAML::Node &node, std::string name, std::string file)
+                : node_(node), name_(std::move(name)), file_(std::move(file))
+            {
+                if (node_ && !node_.IsMap())
+                    throw InputError(file_ + ": '" + name_ + "' must be a map");
+            }
+
+            template <typename T>
+            void read(const char *key, T &value)
+            {
+                seen_.insert(key);
+                if (!node_ || !node_[key])
+                    return;
+                try
+                {
+                    value = node_[key].as<T>();
+                }
+                catch (const YAML::Exception &)
+                {
+                    throw InputError(file_ + ": " + name_ + "." + key + ": wrong value");
+                }
+            }
+
+            void rejectUnknown() const
+            {
+                if (!node_)
+                    return;
+                for (const auto &entry : node_)
+                {
+                    const auto key = entry.first.as<std::string>();
+                    if (!seen_.count(key))
+                        throw InputError(file_ + ": unknown field '" + name_ + "." + key + "'");
+                }
+            }
+
+        private:
+            YAML::Node node_;
+            std::string name_;
+            std::string file_;
+            std::set<std::string> seen_;
+        };
+    }  // namespace
+
+    std::string LossConfig::validate() const
+    {
+        if (!in(tau, 1e-4, 100.0))
+            return problem("loss.tau", "in [1e-4, 100]", tau);
+        if (!in(sigma, 0.0, 10.0) || sigma <= 0.0)
+            return problem("loss.sigma", "in (0, 10]", sigma);
+        if (negative_prototypes < 1)
+            return problem("loss.negative_prototypes", ">= 1", negative_prototypes);
+        if (cluster_counts.empty())
+            return "loss.cluster_counts: must hold at least one k";
+        for (int k : cluster_counts)
+            if (k < 1 || k > 100000)
+                return problem("loss.cluster_counts", "in [1, 100000] each", k);
+        if (min_samples_per_prototype < 1)
+            return problem("loss.min_samples_per_prototype", ">= 1", min_samples_per_prototype);
+        if (queue_capacity < 1 || queue_capacity > 10000000)
+            return problem("loss.queue_capacity", "in [1, 1e7]", queue_capacity);
+        if (kmeans_iterations < 1 || kmeans_iterations > 10000)
+            return problem("loss.kmeans_iterations", "in [1, 10000]", kmeans_iterations);
+        if (recluster_every_steps < 1)
+            return problem("loss.recluster_every_steps", ">= 1", recluster_every_steps);
+        if (pixels_per_class < 2 || pixels_per_class > 1000000)
+            return problem("loss.pixels_per_class", "in [2, 1e6]", pixels_per_class);
+        if (warmup_epochs < 0)
+            return problem("loss.warmup_epochs", ">= 0", warmup_epochs);
+        return "";
+    }
+
+    std::string AugmentationConfig::validate() const
+    {
+        if (!in(brightness, 0.0, 0.999))
+            return problem("augmentation.brightness", "in [0, 1)", brightness);
+        if (!in(contrast, 0.0, 0.999))
+            return problem("augmentation.contrast", "in [0, 1)", contrast);
+        return "";
+    }
+
+    std::string TrainingConfig::validate() const
+    {
+        if (std::string p = network.validate(); !p.empty())
+            return "network." + p;
+        if (std::string p = loss.validate(); !p.empty())
+            return p;
+        if (std::string p = augmentation.validate(); !p.empty())
+            return p;
+        if (epochs < 1 || epochs > 100000)
+            return problem("training.epochs", "in [1, 100000]", epochs);
+        if (batch_size < 1 || batch_size > 4096)
+            return problem("training.batch_size", "in [1, 4096]", batch_size);
+        if (!in(learning_rate, 0.0, 10.0) || learning_rate <= 0.0)
+            return problem("training.learning_rate", "in (0, 10]", learning_rate);
+        if (!in(poly_power, 0.0, 100.0))
+            return problem("training.poly_power", "in [0, 100]", poly_power);
+        if (!in(weight_decay, 0.0, 10.0))
+            return problem("training.weight_decay", "in [0, 10]", weight_decay);
+        if (!(train_fraction > 0.0 && train_fraction < 1.0))
+            return problem("training.train_fraction", "in (0, 1)", train_fraction);
+        if (max_steps_per_epoch < 0)
+            return problem("training.max_steps_per_epoch", ">= 0", max_steps_per_epoch);
+        if (checkpoint_every_epochs < 1)
+            return problem("training.checkpoint_every_epochs", ">= 1", checkpoint_every_epochs);
+        if (threads < 0 || threads > 1024)
+            return problem("training.threads", "in [0, 1024]", threads);
+        return "";
+    }
+
+    TrainingConfig loadTrainingConfig(const std::string &path)
+    {
+        YAML::Node root;
+        try
+        {
+            root = YAML::LoadFile(path);
+        }
+        catch (const YAML::BadFile &)
+        {
+            throw InputError(path + ": cannot read the training config");
+        }
+        catch (const YAML::Exception &e)
+        {
+            throw InputError(path + ": malformed YAML (" + e.what() + ")");
+        }
+        if (!root.IsMap())
+            throw InputError(path + ": a training config must be a YAML map");
+        for (const auto &entry : root)
+        {
+            const auto key = entry.first.as<std::string>();
+            if (key != "network" && key != "loss" && key != "augmentation" && key != "training")
+                throw InputError(path + ": unknown section '" + key + "' (sections: network, loss, augmentation, training)");
+        }
+        TrainingConfig c;
+        {
+            Section s(root["network"], "network", path);
+            std::string backbone = toString(c.network.backbone), channels = toString(c.network.channels);
+            s.read("backbone", backbone);
+            s.read("input_channels", channels);
+            c.network.backbone = parseBackbone(backbone, path + ": network.backbone");
+            c.network.channels = parseInputChannels(channels, path + ": network.input_channels");
+            s.read("feature_dim", c.network.feature_dim);
+            s.read("base_width", c.network.base_width);
+            s.read("bev_rows", c.network.bev_rows);
+            s.read("bev_cols", c.network.bev_cols);
+            s.read("resolution", c.network.resolution);
+            s.rejectUnknown();
+        }
+        {
+            Section s(root["loss"], "loss", path);
+            s.read("tau", c.loss.tau);
+            s.read("sigma", c.loss.sigma);
+            s.read("negative_prototypes", c.loss.negative_prototypes);
+            s.read("cluster_counts", c.loss.cluster_counts);
+            s.read("min_samples_per_prototype", c.loss.min_samples_per_prototype);
+            s.read("queue_capacity", c.loss.queue_capacity);
+            s.read("kmeans_iterations", c.loss.kmeans_iterations);
+            s.read("recluster_every_steps", c.loss.recluster_every_steps);
+            s.read("pixels_per_class", c.loss.pixels_per_class);
+            s.read("warmup_epochs", c.loss.warmup_epochs);
+            s.rejectUnknown();
+        }
+        {
+            Section s(root["augmentation"], "augmentation", path);
+            s.read("flips", c.augmentation.flips);
+            s.read("rotations", c.augmentation.rotations);
+            s.read("brightness", c.augmentation.brightness);
+            s.read("contrast", c.augmentation.contrast);
+            s.rejectUnknown();
+        }
+        {
+            Section s(root["training"], "training", path);
+            s.read("epochs", c.epochs);
+            s.read("batch_size", c.batch_size);
+            s.read("learning_rate", c.learning_rate);
+            s.read("poly_power", c.poly_power);
+            s.read("weight_decay", c.weight_decay);
+            s.read("train_fraction", c.train_fraction);
+            s.read("seed", c.seed);
+            s.read("max_steps_per_epoch", c.max_steps_per_epoch);
+            s.read("checkpoint_every_epochs", c.checkpoint_every_epochs);
+            s.read("threads", c.threads);
+            s.rejectUnknown();
+        }
+        throwIfInvalid(c, path);
+        return c;
+    }
+
+    std::string toYaml(const TrainingConfig &c)
+    {
+        YAML::Emitter y;
+        y.SetDoublePrecision(15);
+        y << YAML::BeginMap;
+        y << YAML::Key << "network" << YAML::Value << YAML::BeginMap;
+        y << YAML::Key << "backbone" << YAML::Value << toString(c.network.backbone);
+        y << YAML::Key << "input_channels" << YAML::Value << toString(c.network.channels);
+        y << YAML::Key << "feature_dim" << YAML::Value << c.network.feature_dim;
+        y << YAML::Key << "base_width" << YAML::Value << c.network.base_width;
+        y << YAML::Key << "bev_rows" << YAML::Value << c.network.bev_rows;
+        y << YAML::Key << "bev_cols" << YAML::Value << c.network.bev_cols;
+        y << YAML::Key << "resolution" << YAML::Value << c.network.resolution;
+        y << YAML::EndMap;
+        y << YAML::Key << "loss" << YAML::Value << YAML::BeginMap;
+        y << YAML::Key << "tau" << YAML::Value << c.loss.tau;
+        y << YAML::Key << "sigma" << YAML::Value << c.loss.sigma;
+        y << YAML::Key << "negative_prototypes" << YAML::Value << c.loss.negative_prototypes;
+        y << YAML::Key << "cluster_counts" << YAML::Value << YAML::Flow << c.loss.cluster_counts;
+        y << YAML::Key << "min_samples_per_prototype" << YAML::Value << c.loss.min_samples_per_prototype;
+        y << YAML::Key << "queue_capacity" << YAML::Value << c.loss.queue_capacity;
+        y << YAML::Key << "kmeans_iterations" << YAML::Value << c.loss.kmeans_iterations;
+        y << YAML::Key << "recluster_every_steps" << YAML::Value << c.loss.recluster_every_steps;
+        y << YAML::Key << "pixels_per_class" << YAML::Value << c.loss.pixels_per_class;
+        y << YAML::Key << "warmup_epochs" << YAML::Value << c.loss.warmup_epochs;
+        y << YAML::EndMap;
+        y << YAML::Key << "augmentation" << YAML::Value << YAML::BeginMap;
+        y << YAML::Key << "flips" << YAML::Value << c.augmentation.flips;
+        y << YAML::Key << "rotations" << YAML::Value << c.augmentation.rotations;
+        y << YAML::Key << "brightness" << YAML::Value << c.augmentation.brightness;
+        y << YAML::Key << "contrast" << YAML::Value << c.augmentation.contrast;
+        y << YAML::EndMap;
+        y << YAML::Key << "training" << YAML::Value << YAML::BeginMap;
+        y << YAML::Key << "epochs" << YAML::Value << c.epochs;
+        y << YAML::Key << "batch_size" << YAML::Value << c.batch_size;
+        y << YAML::Key << "learning_rate" << YAML::Value << c.learning_rate;
+        y << YAML::Key << "poly_power" << YAML::Value << c.poly_power;
+        y << YAML::Key << "weight_decay" << YAML::Value << c.weight_decay;
+        y << YAML::Key << "train_fraction" << YAML::Value << c.train_fraction;
+        y << YAML::Key << "seed" << YAML::Value << c.seed;
+        y << YAML::Key << "max_steps_per_epoch" << YAML::Value << c.max_steps_per_epoch;
+        y << YAML::Key << "checkpoint_every_epochs" << YAML::Value << c.checkpoint_every_epochs;
+        y << YAML::Key << "threads" << YAML::Value << c.threads;
+        y << YAML::EndMap;
+        y << YAML::EndMap;
+        return std::string(y.c_str()) + "\n";
+    }
+}  // namespace trav::learning

@@ -1,0 +1,184 @@
+// Training end to end on a small generated BEV folder: the held-out pixels separate (AUROC of the cosine
+// similarity to the traversable mean >= 0.9), checkpoints resume, the config file reads.
+#include "trav/learning/BevDataset.h"
+#include "trav/learning/Trainer.h"
+#include "trav/learning/TrainingConfig.h"
+#include "trav/learning/TraversabilityModel.h"
+
+#include "SyntheticBevData.h"
+
+#include "trav/core/Error.h"
+
+#include <ATen/ATen.h>
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <filesystem>
+#include <fstream>
+#include <numeric>
+
+namespace trav::learning
+{
+    namespace
+    {
+        namespace fs = std::filesystem;
+        constexpr int kSize = 48;
+
+        /// Area under the ROC curve of `scores` for positives vs negatives (ties count one half). A local
+        /// helper until the evaluation module exists.
+        double auroc(std::vector<double> positives, std::vector<double> negatives)
+        {
+            std::vector<std::pair<double, int>> all;
+            for (double s : positives)
+                all.emplace_back(s, 1);
+            for (double s : negatives)
+                all.emplace_back(s, 0);
+            std::sort(all.begin(), all.end());
+            double rank_sum = 0;
+            for (std::size_t i = 0; i < all.size();)
+            {
+                std::size_t j = i;
+                while (j < all.size() && all[j].first == all[i].first)
+                    ++j;
+                const double rank = 0.5 * static_cast<double>(i + 1 + j);  // mean 1-based rank of the tie
+                for (std::size_t k = i; k < j; ++k)
+                    if (all[k].second == 1)
+                        rank_sum += rank;
+                i = j;
+            }
+            const double p = static_cast<double>(positives.size()), n = static_cast<double>(negatives.size());
+            return (rank_sum - p * (p + 1) / 2) / (p * n);
+        }
+
+        TrainingConfig tinyTraining()
+        {
+            TrainingConfig c;
+            c.network.base_width = 8;
+            c.network.feature_dim = 16;
+            c.network.bev_rows = kSize;
+            c.network.bev_cols = kSize;
+            c.epochs = 70;
+            c.batch_size = 4;
+            c.learning_rate = 2e-3;
+            c.loss.cluster_counts = {4, 8, 16};
+            c.loss.queue_capacity = 2048;
+            c.loss.pixels_per_class = 256;
+            c.loss.recluster_every_steps = 10;
+            c.loss.warmup_epochs = 10;
+            c.loss.negative_prototypes = 8;
+            c.loss.kmeans_iterations = 10;
+            c.threads = 1;  // robust on a shared CI machine (OpenMP spin-waits badly when oversubscribed)
+            return c;
+        }
+    }  // namespace
+
+    TEST(Trainer, SeparatesHeldOutTraversablePixels)
+    {
+        const std::string data_dir = test::writeSyntheticBevFolder(test::freshDir("train_data"), 20, kSize, 11);
+        const std::string out = test::freshDir("train_out");
+        const TrainingConfig config = tinyTraining();
+        Trainer trainer(config, {data_dir}, out);
+        std::int64_t calls = 0;
+        TrainingProgress last;
+        const TrainingResult result = trainer.run(false, [&](const TrainingProgress &p) {
+            ++calls;
+            last = p;
+        });
+        ASSERT_FALSE(result.diverged) << result.message;
+        EXPECT_EQ(result.epochs_done, config.epochs);
+        EXPECT_EQ(calls, result.steps);
+        EXPECT_GE(result.steps, 200);  // 12 training frames / 4 = 3 steps per epoch, 70 epochs
+        EXPECT_EQ(last.lambda, 1.0);
+        EXPECT_GT(last.l_cluster, 0.0);
+        EXPECT_GT(last.bevs_per_second, 0.0);
+        for (const char *file : {"model.yaml", "weights.pt", "losses.csv", "loss_curve.png", "training.yaml",
+                                 "checkpoint/optimizer.pt", "checkpoint/state.yaml"})
+            EXPECT_TRUE(fs::is_regular_file(fs::path(out) / file)) << file;
+
+        // The traversable mean of the training frames; scores of the held-out labelled pixels.
+        const TraversabilityModel model = TraversabilityModel::load(out);
+        const BevDataset data({data_dir}, config.network);
+        const DatasetSplit split = data.splitByTime(config.train_fraction);
+        at::Tensor mean = at::zeros({config.network.feature_dim});
+        for (std::size_t i : split.train)
+        {
+            const BevSample s = data.load(i);
+            const at::Tensor f = model.features(s.input).reshape({config.network.feature_dim, -1});
+            const at::Tensor mask = s.label.reshape({-1}).eq(kLabelTraversable);
+            mean += f.index({at::indexing::Slice(), mask}).sum(1);
+        }
+        mean = mean / mean.norm();
+        std::vector<double> trav, untrav;
+        for (std::size_t i : split.test)
+        {
+            const BevSample s = data.load(i);
+            const at::Tensor f = model.features(s.input).reshape({config.network.feature_dim, -1});
+            const at::Tensor score = at::matmul(mean, f);  // cosine: features are unit vectors
+            const at::Tensor label = s.label.reshape({-1});
+            const auto *sc = score.data_ptr<float>();
+            const auto *lb = label.data_ptr<std::uint8_t>();
+            for (int64_t k = 0; k < label.numel(); ++k)
+            {
+                if (lb[k] == kLabelTraversable)
+                    trav.push_back(sc[k]);
+                else if (lb[k] == kLabelNonTraversable)
+                    untrav.push_back(sc[k]);
+            }
+        }
+        ASSERT_FALSE(trav.empty());
+        ASSERT_FALSE(untrav.empty());
+        const double area = auroc(trav, untrav);
+        std::cout << "held-out AUROC " << area << " (" << trav.size() << " traversable, " << untrav.size()
+                  << " non-traversable pixels), " << result.bevs_per_second << " BEVs/s\n";
+        EXPECT_GE(area, 0.9);
+        fs::remove_all(data_dir);
+        fs::remove_all(out);
+    }
+
+    TEST(Trainer, ResumesFromTheCheckpoint)
+    {
+        const std::string data_dir = test::writeSyntheticBevFolder(test::freshDir("resume_data"), 10, 32, 5);
+        const std::string out = test::freshDir("resume_out");
+        TrainingConfig config = tinyTraining();
+        config.network.bev_rows = config.network.bev_cols = 32;
+        config.epochs = 2;
+        const TrainingResult first = Trainer(config, {data_dir}, out).run(false);
+        ASSERT_FALSE(first.diverged);
+        EXPECT_EQ(first.epochs_done, 2);
+        config.epochs = 3;
+        const TrainingResult second = Trainer(config, {data_dir}, out).run(true);
+        EXPECT_EQ(second.epochs_done, 3);
+        EXPECT_EQ(second.steps, first.steps / 2 * 3);
+        std::ifstream losses(fs::path(out) / "losses.csv");
+        const auto rows = std::count(std::istreambuf_iterator<char>(losses), std::istreambuf_iterator<char>(), '\n');
+        EXPECT_EQ(rows, 1 + second.steps);
+        // Another network cannot resume this checkpoint.
+        config.network.feature_dim = 8;
+        EXPECT_THROW(Trainer(config, {data_dir}, out).run(true), InputError);
+        EXPECT_THROW(Trainer(config, {data_dir}, test::freshDir("resume_empty")).run(true), InputError);
+        fs::remove_all(data_dir);
+        fs::remove_all(out);
+    }
+
+    TEST(TrainingConfig, ReadsTheShippedConfigsAndRejectsTypos)
+    {
+        const TrainingConfig paper = loadTrainingConfig(std::string(TRAV_SOURCE_DIR) + "/configs/paper.yaml");
+        EXPECT_EQ(paper.network.backbone, Backbone::ResNet34);
+        EXPECT_EQ(paper.epochs, 60);
+        EXPECT_EQ(paper.batch_size, 4);
+        EXPECT_DOUBLE_EQ(paper.learning_rate, 1e-4);
+        EXPECT_DOUBLE_EQ(paper.loss.tau, 0.05);
+        EXPECT_EQ(paper.loss.cluster_counts, (std::vector<int>{50, 100, 500}));
+        EXPECT_EQ(paper.loss.warmup_epochs, 60);
+        EXPECT_NO_THROW(loadTrainingConfig(std::string(TRAV_SOURCE_DIR) + "/configs/cpu.yaml"));
+        const std::string dir = test::freshDir("config");
+        std::ofstream(dir + "/typo.yaml") << "loss:\n  tua: 0.1\n";
+        EXPECT_THROW(loadTrainingConfig(dir + "/typo.yaml"), InputError);
+        std::ofstream(dir + "/bad.yaml") << "training:\n  epochs: -3\n";
+        EXPECT_THROW(loadTrainingConfig(dir + "/bad.yaml"), InputError);
+        // toYaml() reads back.
+        std::ofstream(dir + "/round.yaml") << toYaml(paper);
+        EXPECT_EQ(loadTrainingConfig(dir + "/round.yaml").network.backbone, Backbone::ResNet34);
+        fs::remove_all(dir);
+    }
+}  // namespace trav::learning
