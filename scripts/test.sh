@@ -33,7 +33,11 @@ if [ "$QUICK" -eq 0 ]; then
   build_and_test asan-ubsan "" -DCMAKE_BUILD_TYPE=RelWithDebInfo -DTRAV_SANITIZE=ON \
     -DTRAV_BUILD_BENCHMARKS=OFF -DTRAV_INSTALL_TEST=OFF
   export TSAN_OPTIONS=halt_on_error=1:second_deadlock_stack=1
+  # The threaded code: the cost layer's snapshots under concurrent publish and solve, planners on threads.
+  # Perception and learning stay out: PCL's OpenNI2 trips TSan when merely loaded, and LibTorch's OpenMP
+  # runtime is not TSan-instrumented (the live cost layer only publishes through plugin::CostLayer).
   build_and_test tsan "Concurrent|Thread|CostLayer" -DCMAKE_BUILD_TYPE=RelWithDebInfo -DTRAV_TSAN=ON \
-    -DTRAV_BUILD_BENCHMARKS=OFF -DTRAV_BUILD_DEMOS=OFF -DTRAV_INSTALL_TEST=OFF "-DTRAV_TEST_DIRS=core;curves;plugin;planners"
+    -DTRAV_BUILD_BENCHMARKS=OFF -DTRAV_BUILD_DEMOS=OFF -DTRAV_INSTALL_TEST=OFF -DTRAV_BUILD_PERCEPTION=OFF \
+    -DTRAV_BUILD_LEARNING=OFF "-DTRAV_TEST_DIRS=core;curves;plugin;planners"
 fi
 echo "=== trav tests: all passed ==="

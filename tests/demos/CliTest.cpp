@@ -254,3 +254,66 @@ namespace trav
     }
 }  // namespace trav
 #endif
+
+#if defined(TRAV_HAVE_PERCEPTION) && defined(TRAV_HAVE_LEARNING)
+namespace trav
+{
+    // The whole pipeline from the command line: simulate -> bev -> train (a tiny network) -> run (live cost
+    // layer, fixed and adaptive prototypes, replanning) -> eval. Checks the files of each step.
+    TEST(CliPipeline, SimulateBevTrainRunEval)
+    {
+        const fs::path dir = fs::temp_directory_path() / ("trav_cli_pipeline_" + std::to_string(::getpid()));
+        fs::remove_all(dir);
+        fs::create_directories(dir);
+        const auto path = [&](const std::string &name) { return (dir / name).string(); };
+        std::ofstream(path("tiny.yaml"))
+            << "network: {backbone: resnet18, input_channels: rgb, feature_dim: 8, base_width: 4, bev_rows: 300,"
+               " bev_cols: 300, resolution: 0.2}\n"
+               "loss: {cluster_counts: [4, 8], queue_capacity: 512, pixels_per_class: 64, recluster_every_steps: 2,"
+               " warmup_epochs: 1}\n"
+               "training: {epochs: 1, batch_size: 2, learning_rate: 1.0e-3, max_steps_per_epoch: 3, seed: 3}\n";
+
+        Outcome outcome = runCommand("simulate --scenario offroad-summer --seed 4 --frames 12 --out " + path("drive"));
+        ASSERT_EQ(outcome.exit_code, 0) << outcome.output;
+        outcome = runCommand("bev --drive " + path("drive") + " --out " + path("data"));
+        ASSERT_EQ(outcome.exit_code, 0) << outcome.output;
+        outcome = runCommand("train --data " + path("data") + " --config " + path("tiny.yaml") + " --out " + path("model"));
+        ASSERT_EQ(outcome.exit_code, 0) << outcome.output;
+        for (const char *file : {"model.yaml", "weights.pt", "prototypes.json"})
+            EXPECT_TRUE(fs::exists(dir / "model" / file)) << file;
+
+        outcome = runCommand("run --drive " + path("drive") + " --model " + path("model") + " --out " + path("adaptive") +
+                             " --plan 30,0 --plan-time 0.2");
+        ASSERT_EQ(outcome.exit_code, 0) << outcome.output;
+        EXPECT_NE(outcome.output.find("end_to_end"), std::string::npos) << outcome.output;
+        for (const char *file : {"run.json", "preview.png", "prototypes.json", "plans.csv", "traversability/000011.png",
+                                 "cost/000011.png"})
+            EXPECT_TRUE(fs::exists(dir / "adaptive" / file)) << file;
+        std::ifstream run_file(dir / "adaptive" / "run.json");
+        const nlohmann::json run = nlohmann::json::parse(run_file);
+        EXPECT_EQ(run.at("frames"), 12);
+        EXPECT_EQ(run.at("method"), "trav-adaptive");
+        EXPECT_TRUE(run.at("timings").contains("end_to_end"));
+
+        outcome = runCommand("run --drive " + path("drive") + " --model " + path("model") + " --out " + path("fixed") +
+                             " --prototypes fixed");
+        ASSERT_EQ(outcome.exit_code, 0) << outcome.output;
+        std::ifstream fixed_file(dir / "fixed" / "run.json");
+        const nlohmann::json fixed = nlohmann::json::parse(fixed_file);
+        EXPECT_EQ(fixed.at("prototypes").front(), fixed.at("prototypes").back());  // never updated
+
+        outcome = runCommand("eval --drive " + path("drive") + " --pred " + path("adaptive"));
+        ASSERT_EQ(outcome.exit_code, 0) << outcome.output;
+        EXPECT_TRUE(fs::exists(dir / "adaptive" / "eval" / "metrics.json"));
+
+        // Bad input: a model folder that is not one, an unknown prototype mode; nothing written.
+        outcome = runCommand("run --drive " + path("drive") + " --model " + path("data") + " --out " + path("bad"));
+        EXPECT_EQ(outcome.exit_code, 2) << outcome.output;
+        outcome = runCommand("run --drive " + path("drive") + " --model " + path("model") + " --out " + path("bad") +
+                             " --prototypes sometimes");
+        EXPECT_EQ(outcome.exit_code, 2) << outcome.output;
+        EXPECT_FALSE(fs::exists(dir / "bad"));
+        fs::remove_all(dir);
+    }
+}  // namespace trav
+#endif

@@ -50,7 +50,6 @@ namespace trav::online
                 CostLayerOptions options;
                 options.bev.rows = options.bev.cols = kCells;
                 options.map.cells = kCells;
-                options.obstacles.ray_cast_free_space = std::getenv("RAYCAST") != nullptr;
                 return options;
             }
             static std::string file(const std::string &name)
