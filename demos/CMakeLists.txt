@@ -31,7 +31,7 @@ if(TARGET trav_dataset)
 endif()
 if(TARGET trav_online)
   # trav train, trav run: the network (TRAV_BUILD_LEARNING, LibTorch) and the live cost layer.
-  target_sources(trav_app PRIVATE app/LiveRun.cpp app/TrainingPrototypes.cpp)
+  target_sources(trav_app PRIVATE app/LiveRun.cpp)
   target_link_libraries(trav_app PUBLIC trav_online trav_learning trav_eval)
   target_compile_definitions(trav_app PUBLIC TRAV_HAVE_LEARNING)
   target_sources(trav PRIVATE trav/TrainCommand.cpp trav/RunCommand.cpp)

@@ -4,16 +4,22 @@ include(GoogleTest)
 # Where the real data of ../shared/data lives; tests that need it skip, saying so, when it is absent.
 set(TRAV_SHARED_DATA_DIR "${PROJECT_SOURCE_DIR}/../shared/data" CACHE PATH "shared/data folder for tests")
 
-# trav_add_test(NAME SOURCES... LIBS ...): one gtest executable, its tests discovered into ctest.
+# trav_add_test(NAME [WHOLE] SOURCES... LIBS ...): one gtest executable, its tests discovered into ctest
+# (WHOLE: one ctest entry that runs every test in one process, for suites whose shared set-up is expensive).
 function(trav_add_test name)
-  cmake_parse_arguments(ARG "" "" "SOURCES;LIBS" ${ARGN})
+  cmake_parse_arguments(ARG "WHOLE" "" "SOURCES;LIBS" ${ARGN})
   add_executable(${name} ${ARG_SOURCES})
   target_link_libraries(${name} PRIVATE ${ARG_LIBS} GTest::gtest GTest::gtest_main trav_warnings)
   target_include_directories(${name} PRIVATE ${PROJECT_SOURCE_DIR}/tests)
   target_compile_definitions(${name} PRIVATE
     TRAV_SHARED_DATA_DIR="${TRAV_SHARED_DATA_DIR}"
     TRAV_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
-  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
+  if(ARG_WHOLE)
+    add_test(NAME ${name} COMMAND ${name})
+    set_tests_properties(${name} PROPERTIES TIMEOUT 1200)
+  else()
+    gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
+  endif()
 endfunction()
 
 # The ThreadSanitizer job builds only the folders with threaded tests: PCL's OpenNI2 dependency trips TSan

@@ -191,12 +191,7 @@ namespace trav::app
         for (std::size_t index = 0; index < drive.frames().size(); ++index)
         {
             const drive::Frame &frame = drive.frames()[index];
-            online::LiveFrame live;
-            live.stamp = frame.stamp;
-            live.sweep = drive.loadSweep(frame);
-            for (const auto &[camera, file] : frame.camera_files)
-                live.images.emplace(camera, drive.loadImage(frame, camera));
-            live.T_odom_vehicle = drive.poses().poseAt(frame.stamp);
+            const online::LiveFrame live = online::liveFrameFromDrive(drive, frame);
             const online::CostLayerFrame result = costs.update(live);
 
             const fs::path out(options.out);

@@ -6,6 +6,7 @@
 #include "trav/core/Error.h"
 #include "trav/eval/DriveEvaluation.h"
 #include "trav/eval/EvaluationReport.h"
+#include "trav/eval/Reliability.h"
 
 #include <cmath>
 #include <cstdio>
@@ -54,10 +55,12 @@ namespace trav::app
                       << evaluation.labelled_cells << " labelled cells)\n"
                       << "frames     " << evaluation.frames_scored << " scored, " << evaluation.frames_missing
                       << " without prediction, " << evaluation.frames_without_gt << " without gt, of "
-                      << evaluation.frames_in_drive << "\n";
+                      << evaluation.frames_in_drive << "\n"
+                      << "ECE        " << cell(eval::reliabilityOf(evaluation.histogram).expected_calibration_error)
+                      << "  (expected calibration error of T, 10 bins: reliability.png)\n";
             for (const std::string &note : m.notes())
                 std::cout << "note       " << note << "\n";
-            std::cout << "wrote      " << out << "/{metrics.json,curves.csv,curves.png}\n";
+            std::cout << "wrote      " << out << "/{metrics.json,curves.csv,curves.png,reliability.png}\n";
         }
 
         int runEval(const EvalOptions &cli)

@@ -2,7 +2,7 @@
 // `trav bev`; writes a model folder (model.yaml + weights.pt), losses.csv, loss_curve.png and a checkpoint.
 #include "../app/CliSupport.h"
 #include "Commands.h"
-#include "../app/TrainingPrototypes.h"
+#include "trav/online/TrainingPrototypes.h"
 
 #include "trav/learning/Trainer.h"
 #include "trav/learning/TrainingConfig.h"
@@ -57,10 +57,10 @@ namespace trav::app
             std::cout << result.message << ", " << result.bevs_per_second << " BEVs/s; model in " << result.model_dir
                       << "\n";
             // The training set's prototypes, for `trav run --prototypes fixed` (the paper's ablation).
-            TrainingPrototypeOptions prototypes;
+            online::TrainingPrototypeOptions prototypes;
             prototypes.train_fraction = config.train_fraction;
             prototypes.seed = config.seed;
-            const online::PrototypeBank bank = trainingPrototypes(result.model_dir, cli.data, prototypes);
+            const online::PrototypeBank bank = online::trainingPrototypes(result.model_dir, cli.data, prototypes);
             bank.save(result.model_dir + "/prototypes.json");
             std::cout << "training-set prototypes: " << bank.size() << " in " << result.model_dir
                       << "/prototypes.json\n";

@@ -10,6 +10,7 @@ add_library(trav_eval
   DriveEvaluation.cpp
   EvaluationReport.cpp
   CurvePlot.cpp
+  Reliability.cpp
 )
 add_library(trav::eval ALIAS trav_eval)
 set_target_properties(trav_eval PROPERTIES EXPORT_NAME eval OUTPUT_NAME trav_eval)

@@ -4,6 +4,7 @@
 #include "EvalFiles.h"
 
 #include "trav/core/Error.h"
+#include "trav/eval/Reliability.h"
 #include "trav/io/AtomicFile.h"
 
 #include <nlohmann/json.hpp>
@@ -35,6 +36,20 @@ namespace trav::eval
             std::ostringstream text;
             text << std::setprecision(12) << value;
             return text.str();
+        }
+
+        nlohmann::ordered_json calibrationJson(const Reliability &reliability)
+        {
+            nlohmann::ordered_json bins = nlohmann::ordered_json::array();
+            for (const ReliabilityBin &bin : reliability.bins)
+                bins.push_back({{"lower", bin.lower},
+                                {"upper", bin.upper},
+                                {"cells", bin.samples},
+                                {"mean_score", number(bin.mean_score)},
+                                {"traversable_fraction", number(bin.traversable_fraction)}});
+            return {{"ece", number(reliability.expected_calibration_error)},
+                    {"mce", number(reliability.max_calibration_error)},
+                    {"bins", bins}};
         }
     }  // namespace
 
@@ -80,6 +95,7 @@ namespace trav::eval
               {"scored", evaluation.frames_scored},
               {"missing_prediction", evaluation.frames_missing},
               {"without_gt", evaluation.frames_without_gt}}},
+            {"calibration", calibrationJson(reliabilityOf(evaluation.histogram))},
             {"notes", notes},
         };
         return json.dump(2) + "\n";
@@ -113,6 +129,8 @@ namespace trav::eval
         std::string title = evaluation.method.empty() ? std::string("prediction") : evaluation.method;
         title += " on " + (evaluation.drive_name.empty() ? evaluation.drive_folder : evaluation.drive_name);
         const cv::Mat picture = drawCurves(evaluation.metrics, title);
+        const cv::Mat reliability = drawReliability(reliabilityOf(evaluation.histogram), title);
+        const std::string reliability_png = (fs::path(out_folder) / "reliability.png").string();
         const std::string png = (fs::path(out_folder) / "curves.png").string();
         const std::string csv_path = (fs::path(out_folder) / "curves.csv").string();
         const std::string json_path = (fs::path(out_folder) / "metrics.json").string();
@@ -120,6 +138,7 @@ namespace trav::eval
         const std::string json = metricsJson(evaluation);
         io::writeFilesAtomically({
             {png, [&](const std::string &temp) { detail::writePng(temp, png, picture); }},
+            {reliability_png, [&](const std::string &temp) { detail::writePng(temp, reliability_png, reliability); }},
             {csv_path,
              [&](const std::string &temp) {
                  std::ofstream out(temp, std::ios::binary | std::ios::trunc);

@@ -6,7 +6,8 @@
 
 #include <algorithm>
 #include <cmath>
-#include <random>
+#include <cstdint>
+#include <limits>
 
 namespace trav::labels
 {
@@ -28,17 +29,44 @@ namespace trav::labels
             }
         };
 
+        /// The plane through three samples (Cramer's rule on z = a x + b y + c); none when they are (nearly)
+        /// collinear in the plane.
         std::optional<PlaneFit> planeThrough(const Eigen::Vector3d &p, const Eigen::Vector3d &q, const Eigen::Vector3d &r)
         {
-            Eigen::Matrix3d A;
-            A << p.x(), p.y(), 1.0, q.x(), q.y(), 1.0, r.x(), r.y(), 1.0;
-            const double area = std::abs((q - p).head<2>().x() * (r - p).head<2>().y() -
-                                         (q - p).head<2>().y() * (r - p).head<2>().x());
-            if (area < 1e-4)  // (nearly) collinear in the plane: no unique plane
+            const double ux = q.x() - p.x(), uy = q.y() - p.y(), uz = q.z() - p.z();
+            const double vx = r.x() - p.x(), vy = r.y() - p.y(), vz = r.z() - p.z();
+            const double determinant = ux * vy - uy * vx;  // twice the signed area of the triangle in the plane
+            if (std::abs(determinant) < 1e-4)
                 return std::nullopt;
-            const Eigen::Vector3d abc = A.partialPivLu().solve(Eigen::Vector3d(p.z(), q.z(), r.z()));
-            return PlaneFit{abc.x(), abc.y(), abc.z()};
+            const double a = (uz * vy - uy * vz) / determinant;
+            const double b = (ux * vz - uz * vx) / determinant;
+            return PlaneFit{a, b, p.z() - a * p.x() - b * p.y()};
         }
+
+        /// A small, fast generator for RANSAC's picks (SplitMix64): a cell seeds its own in O(1), where a
+        /// std::mt19937 would fill 624 words per cell.
+        class SplitMix64
+        {
+        public:
+            explicit SplitMix64(std::uint64_t seed) : state_(seed)
+            {
+            }
+            std::uint64_t next()
+            {
+                std::uint64_t z = (state_ += 0x9e3779b97f4a7c15ULL);
+                z = (z ^ (z >> 30)) * 0xbf58476d1ce4e5b9ULL;
+                z = (z ^ (z >> 27)) * 0x94d049bb133111ebULL;
+                return z ^ (z >> 31);
+            }
+            /// Uniform in [0, n) (the modulo's bias, below n / 2^64, is irrelevant here).
+            std::size_t below(std::size_t n)
+            {
+                return static_cast<std::size_t>(next() % n);
+            }
+
+        private:
+            std::uint64_t state_;
+        };
 
         std::optional<PlaneFit> leastSquaresPlane(const std::vector<Eigen::Vector3d> &points)
         {
@@ -102,26 +130,44 @@ namespace trav::labels
             return inliers;
         }
 
+        /// Iterations after which a plane with inlier fraction w has been drawn with probability `confidence`
+        /// (three inliers at once: 1 - (1 - w^3)^n >= confidence).
+        int iterationsNeeded(double inlier_fraction, double confidence)
+        {
+            const double all_inliers = inlier_fraction * inlier_fraction * inlier_fraction;
+            if (all_inliers >= 1.0)
+                return 1;
+            if (all_inliers <= 0.0)
+                return std::numeric_limits<int>::max();
+            return static_cast<int>(std::ceil(std::log(1.0 - confidence) / std::log(1.0 - all_inliers)));
+        }
+
         std::optional<PlaneFit> bestRansacPlane(const std::vector<Eigen::Vector3d> &samples, const GroundOptions &options,
-                                                std::mt19937 &random)
+                                                SplitMix64 &random)
         {
             const double max_slope = std::tan(options.max_slope_deg * kPi / 180.0);
-            std::uniform_int_distribution<std::size_t> pick(0, samples.size() - 1);
+            const double max_slope_squared = max_slope * max_slope;
             std::optional<PlaneFit> best;
             double best_score = -1e300;
-            for (int iteration = 0; iteration < options.ransac_iterations; ++iteration)
+            int needed = options.ransac_iterations;
+            for (int iteration = 0; iteration < needed; ++iteration)
             {
-                const std::size_t i = pick(random), j = pick(random), k = pick(random);
+                const std::size_t i = random.below(samples.size()), j = random.below(samples.size()),
+                                  k = random.below(samples.size());
                 if (i == j || j == k || i == k)
                     continue;
                 const std::optional<PlaneFit> plane = planeThrough(samples[i], samples[j], samples[k]);
-                if (!plane || plane->slope() > max_slope)
+                if (!plane || plane->a * plane->a + plane->b * plane->b > max_slope_squared)
                     continue;
                 const PlaneScore score = scorePlane(*plane, samples, options);
                 if (score.score > best_score)
                 {
                     best_score = score.score;
                     best = plane;
+                    const double fraction = static_cast<double>(score.inliers) / static_cast<double>(samples.size());
+                    needed = std::min(options.ransac_iterations,
+                                      std::max(options.min_ransac_iterations,
+                                               iterationsNeeded(fraction, options.ransac_confidence)));
                 }
             }
             return best;
@@ -225,7 +271,7 @@ namespace trav::labels
             const std::vector<Eigen::Vector3d> patch = patchSamples(cell, radius);
             if (static_cast<int>(patch.size()) < options_.min_patch_cells)
                 return std::nullopt;
-            std::mt19937 random(options_.seed ^ static_cast<unsigned>(cell * 2654435761u));
+            SplitMix64 random((static_cast<std::uint64_t>(options_.seed) << 32) ^ static_cast<std::uint64_t>(cell));
             const std::optional<PlaneFit> candidate = bestRansacPlane(patch, options_, random);
             if (!candidate)
                 return std::nullopt;
@@ -276,6 +322,10 @@ namespace trav::labels
             return "below_weight: must be a finite number >= 0, got " + std::to_string(below_weight);
         if (ransac_iterations <= 0)
             return "ransac_iterations: must be > 0, got " + std::to_string(ransac_iterations);
+        if (min_ransac_iterations <= 0 || min_ransac_iterations > ransac_iterations)
+            return "min_ransac_iterations: must lie in [1, ransac_iterations], got " + std::to_string(min_ransac_iterations);
+        if (!(ransac_confidence > 0.0 && ransac_confidence < 1.0))
+            return "ransac_confidence: must lie in (0, 1), got " + std::to_string(ransac_confidence);
         return "";
     }
 

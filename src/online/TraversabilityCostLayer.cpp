@@ -88,6 +88,17 @@ namespace trav::online
         return {};
     }
 
+    LiveFrame liveFrameFromDrive(const drive::Drive &drive, const drive::Frame &frame)
+    {
+        LiveFrame live;
+        live.stamp = frame.stamp;
+        live.sweep = drive.loadSweep(frame);
+        for (const auto &[camera, path] : frame.camera_files)
+            live.images.emplace(camera, drive.loadImage(frame, camera));
+        live.T_odom_vehicle = drive.poses().poseAt(frame.stamp);
+        return live;
+    }
+
     TraversabilityCostLayer::TraversabilityCostLayer(const drive::DriveSpec &rig, learning::TraversabilityModel model,
                                                      const CostLayerOptions &options, PrototypeBank bank,
                                                      MapPublisher publish)

@@ -56,16 +56,6 @@ namespace trav::online
             {
                 return folder_->file(name);
             }
-            static LiveFrame liveFrame(const drive::Drive &drive, const drive::Frame &frame)
-            {
-                LiveFrame live;
-                live.stamp = frame.stamp;
-                live.sweep = drive.loadSweep(frame);
-                for (const auto &[camera, path] : frame.camera_files)
-                    live.images.emplace(camera, drive.loadImage(frame, camera));
-                live.T_odom_vehicle = drive.poses().poseAt(frame.stamp);
-                return live;
-            }
 
         private:
             static std::unique_ptr<test::TempDir> folder_;
@@ -83,7 +73,7 @@ namespace trav::online
             CostLayerFrame last;
             for (const drive::Frame &frame : drive.frames())
             {
-                last = costs.update(liveFrame(drive, frame));
+                last = costs.update(liveFrameFromDrive(drive, frame));
                 std::cout << frame.stem << ": " << cv::countNonZero(last.wheel_cells) << " wheel cells, "
                           << last.prototypes << " prototypes, " << last.timings.total_ms << " ms (obstacles " << last.timings.obstacles_ms << ", bev " << last.timings.bev_ms << ", inference " << last.timings.inference_ms << ")\n";
             }
@@ -113,7 +103,7 @@ namespace trav::online
             std::size_t published = 0;
             TraversabilityCostLayer costs(drive.spec(), learning::TraversabilityModel::load(file("model")), options(),
                                           PrototypeBank(8), [&](auto, double) { ++published; });
-            LiveFrame frame = liveFrame(drive, drive.frames().front());
+            LiveFrame frame = liveFrameFromDrive(drive, drive.frames().front());
             frame.T_odom_vehicle.reset();
             CostLayerFrame result = costs.update(frame);
             EXPECT_FALSE(result.published);
@@ -121,7 +111,7 @@ namespace trav::online
             ASSERT_FALSE(result.notes.empty());
             EXPECT_NE(result.notes.front().find("no pose"), std::string::npos) << result.notes.front();
 
-            frame = liveFrame(drive, drive.frames()[1]);
+            frame = liveFrameFromDrive(drive, drive.frames()[1]);
             frame.sweep = drive::PointCloud();
             frame.images.clear();
             result = costs.update(frame);
@@ -130,7 +120,7 @@ namespace trav::online
             EXPECT_EQ(published, 1u);
             EXPECT_GE(result.notes.size(), 2u);
 
-            frame = liveFrame(drive, drive.frames()[2]);
+            frame = liveFrameFromDrive(drive, drive.frames()[2]);
             frame.images.begin()->second = cv::Mat(10, 10, CV_8UC3);
             EXPECT_THROW(costs.update(frame), InputError);
         }

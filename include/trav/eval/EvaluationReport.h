@@ -1,7 +1,8 @@
 #pragma once
 /// \file
-/// \brief Writing an evaluation: `metrics.json` (every number), `curves.csv` (ROC and PR points for
-/// machines) and `curves.png` (ROC and PR side by side for people).
+/// \brief Writing an evaluation: `metrics.json` (every number, the calibration too), `curves.csv` (ROC and
+/// PR points for machines), `curves.png` (ROC and PR side by side for people) and `reliability.png` (the
+/// reliability diagram, Reliability.h).
 
 #include "trav/eval/DriveEvaluation.h"
 
@@ -22,7 +23,8 @@ namespace trav::eval
     /// \param title shown above the plots (e.g. method and drive)
     cv::Mat drawCurves(const BinaryMetrics &metrics, const std::string &title);
 
-    /// \brief Creates `out_folder` if needed and writes `metrics.json`, `curves.csv` and `curves.png` into
+    /// \brief Creates `out_folder` if needed and writes `metrics.json`, `curves.csv`, `curves.png` and
+    /// `reliability.png` into
     /// it, each atomically (metrics.json last). \throws InputError naming the path that cannot be written.
     void writeEvaluation(const DriveEvaluation &evaluation, const std::string &out_folder);
 }  // namespace trav::eval

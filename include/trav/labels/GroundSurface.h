@@ -36,7 +36,12 @@ namespace trav::labels
         /// \brief A plane with more than this fraction of the patch's samples more than inlier_distance below
         /// it is rejected: it is an obstacle's top, not the ground; in [0, 1].
         double max_below_fraction = 0.1;
-        int ransac_iterations = 48;  ///< > 0
+        int ransac_iterations = 48;  ///< the most candidate planes per patch, > 0
+        /// \brief RANSAC stops early once the best plane so far, with inlier fraction w, would have been drawn
+        /// with this probability (1 - (1 - w^3)^n >= it after n candidates; adaptive RANSAC), in (0, 1):
+        /// flat open ground settles in a few candidates, cluttered patches use all ransac_iterations.
+        double ransac_confidence = 0.999;
+        int min_ransac_iterations = 8;  ///< candidates drawn before stopping early, in [1, ransac_iterations]
         unsigned seed = 7;           ///< RANSAC's random generator (deterministic per cell)
 
         /// \brief Empty when valid, else what is wrong, naming the option.
@@ -48,7 +53,7 @@ namespace trav::labels
     /// Method: the points are binned into ground cells (cell_size); each cell's sample is its
     /// `low_rank`-th lowest z. For every cell with points, a plane z = a x + b y + c is fitted to the samples
     /// of the cells within fit_radius by RANSAC (candidate planes through three samples, scored by inliers
-    /// minus a penalty for samples clearly below the plane), refined by least squares on the inliers. A plane
+    /// minus a penalty for samples clearly below the plane; adaptive stopping, ransac_confidence), refined by least squares on the inliers. A plane
     /// steeper than max_slope_deg, with too few cells or inliers, or with more than max_below_fraction of the
     /// samples clearly below it is rejected; then the wider patch of fallback_radius is tried, and if that
     /// fails too there is no ground there: the caller treats such places as unknown. Planes follow slopes, so a hillside is ground and its points have small

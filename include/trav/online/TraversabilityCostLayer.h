@@ -8,6 +8,7 @@
 #include "trav/bev/BevOptions.h"
 #include "trav/bev/BevPipeline.h"
 #include "trav/core/TraversabilityMap.h"
+#include "trav/drive/Drive.h"
 #include "trav/drive/DriveSpec.h"
 #include "trav/drive/PointCloud.h"
 #include "trav/labels/ObstacleDetector.h"
@@ -70,6 +71,11 @@ namespace trav::online
         std::map<std::string, cv::Mat> images;         ///< camera name -> BGR image; cameras may be missing
         std::optional<Eigen::Isometry3d> T_odom_vehicle;  ///< the pose at `stamp`, if odometry has one
     };
+
+    /// \brief Frame `frame` of a recorded drive as the vehicle delivered it (replay): its sweep, its camera
+    /// images and the drive's odometry pose at its stamp (none in a gap of the pose track).
+    /// \throws InputError naming the file when the sweep or an image is missing or corrupt.
+    LiveFrame liveFrameFromDrive(const drive::Drive &drive, const drive::Frame &frame);
 
     /// \brief Wall-clock time of each stage of update() [ms].
     struct CostLayerTimings

@@ -1,4 +1,4 @@
-#include "TrainingPrototypes.h"
+#include "trav/online/TrainingPrototypes.h"
 
 #include "trav/core/Error.h"
 #include "trav/learning/BevDataset.h"
@@ -11,7 +11,7 @@
 #include <algorithm>
 #include <random>
 
-namespace trav::app
+namespace trav::online
 {
     std::string TrainingPrototypeOptions::validate() const
     {
@@ -19,12 +19,12 @@ namespace trav::app
             return "train_fraction: must be in (0, 1)";
         if (pixels_per_frame == 0)
             return "pixels_per_frame: must be > 0";
-        if (prototypes < 1 || prototypes > online::PrototypeBankOptions{}.capacity)
+        if (prototypes < 1 || prototypes > PrototypeBankOptions{}.capacity)
             return "prototypes: must be in 1 .. the bank's capacity";
         return {};
     }
 
-    online::PrototypeBank trainingPrototypes(const std::string &model_dir, const std::vector<std::string> &data_dirs,
+    PrototypeBank trainingPrototypes(const std::string &model_dir, const std::vector<std::string> &data_dirs,
                                              const TrainingPrototypeOptions &options)
     {
         throwIfInvalid(options, "training prototypes");
@@ -54,8 +54,8 @@ namespace trav::app
         const int k = static_cast<int>(std::max<std::int64_t>(1, std::min<std::int64_t>(options.prototypes, all.size(0) / 4)));
         at::Generator generator = at::detail::createCPUGenerator(options.seed);
         const learning::KMeansResult clusters = learning::kmeans(all, k, learning::KMeansOptions{}, generator);
-        online::PrototypeBankOptions bank;
-        bank.mode = online::PrototypeMode::Fixed;
-        return online::PrototypeBank(clusters.centroids, bank);
+        PrototypeBankOptions bank;
+        bank.mode = PrototypeMode::Fixed;
+        return PrototypeBank(clusters.centroids, bank);
     }
-}  // namespace trav::app
+}  // namespace trav::online

@@ -10,7 +10,7 @@
 #include <string>
 #include <vector>
 
-namespace trav::app
+namespace trav::online
 {
     /// \brief How the training set's prototypes are made.
     struct TrainingPrototypeOptions
@@ -25,6 +25,6 @@ namespace trav::app
     /// \brief Runs the model in `model_dir` over the training frames of `data_dirs` and returns the bank of
     /// K-means centres (mode Fixed). \throws InputError for a bad model, data or options, or when the
     /// training frames have no traversable label at all.
-    online::PrototypeBank trainingPrototypes(const std::string &model_dir, const std::vector<std::string> &data_dirs,
+    PrototypeBank trainingPrototypes(const std::string &model_dir, const std::vector<std::string> &data_dirs,
                                              const TrainingPrototypeOptions &options = {});
-}  // namespace trav::app
+}  // namespace trav::online
