@@ -41,3 +41,9 @@ install(TARGETS trav RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 # Embedding the plugin in someone else's OMPL code (kept under 40 lines).
 add_executable(trav_embed_example examples/embed_plugin.cpp)
 target_link_libraries(trav_embed_example PRIVATE trav_plugin trav_planners trav_io)
+
+# Embedding the live cost layer in a vehicle planner: perception thread + replanning thread.
+if(TARGET trav_online)
+  add_executable(trav_embed_live_example examples/embed_live_layer.cpp)
+  target_link_libraries(trav_embed_live_example PRIVATE trav_online trav_drive trav_plugin trav_planners Threads::Threads)
+endif()

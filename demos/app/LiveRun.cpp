@@ -17,7 +17,11 @@
 #include <algorithm>
 #include <cmath>
 #include <filesystem>
+#include <fstream>
+#include <limits>
 #include <sstream>
+
+#include <unistd.h>
 
 namespace trav::app
 {
@@ -133,6 +137,16 @@ namespace trav::app
                 throw InputError(path + ": prototypes of dimension " + std::to_string(bank.dimension()) +
                                  ", the model's features have " + std::to_string(dimension));
             return bank;
+        }
+
+        /// The process's resident set size [MiB] from /proc/self/statm (Linux); NaN where unavailable.
+        double residentSetMiB()
+        {
+            std::ifstream statm("/proc/self/statm");
+            double total_pages = 0.0, resident_pages = 0.0;
+            if (!(statm >> total_pages >> resident_pages))
+                return std::numeric_limits<double>::quiet_NaN();
+            return resident_pages * static_cast<double>(::sysconf(_SC_PAGESIZE)) / (1024.0 * 1024.0);
         }
     }  // namespace
 
@@ -257,6 +271,11 @@ namespace trav::app
                 preview_rows.push_back(row);
             }
             ++summary.frames;
+            const double rss = residentSetMiB();
+            if (index == 0)
+                summary.rss_mib_after_first_frame = rss;
+            summary.rss_mib_at_end = rss;
+            summary.rss_mib_peak = std::max(summary.rss_mib_peak, rss);
             if (progress)
                 progress(index + 1, drive.frames().size(), result);
         }
@@ -293,6 +312,10 @@ namespace trav::app
         run["timings"] = timings;
         run["frames_per_second"] = summary.frames_per_second;
         run["prototypes"] = summary.prototypes;
+        const auto finite = [](double v) { return std::isfinite(v) ? nlohmann::ordered_json(v) : nlohmann::ordered_json(); };
+        run["memory"] = {{"rss_mib_after_first_frame", finite(summary.rss_mib_after_first_frame)},
+                         {"rss_mib_at_end", finite(summary.rss_mib_at_end)},
+                         {"rss_mib_peak", finite(summary.rss_mib_peak)}};
         if (options.goal)
             run["plans"] = {{"tried", summary.plans_tried}, {"solved", summary.plans_solved}};
         run["notes"] = notes;

@@ -46,6 +46,8 @@ namespace trav::app
                 std::printf("  %-15s p50 %7.1f ms   p95 %7.1f ms\n", timing.stage.c_str(), timing.p50_ms, timing.p95_ms);
             if (cli.options.goal)
                 std::printf("  plans: %zu of %zu frames solved\n", summary.plans_solved, summary.plans_tried);
+            std::printf("  resident memory: %.0f MiB after the first frame, %.0f MiB at the end (peak %.0f MiB)\n",
+                        summary.rss_mib_after_first_frame, summary.rss_mib_at_end, summary.rss_mib_peak);
             std::printf("  prototypes at the end: %zu; outputs in %s\n",
                         summary.prototypes.empty() ? 0 : summary.prototypes.back(), cli.options.out.c_str());
             return kExitSuccess;

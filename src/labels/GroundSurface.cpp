@@ -94,30 +94,49 @@ namespace trav::labels
         {
             double score = 0.0;
             std::size_t inliers = 0;
+            std::size_t below = 0;  ///< samples more than inlier_distance below the plane
         };
 
-        PlaneScore scorePlane(const PlaneFit &plane, const std::vector<Eigen::Vector3d> &samples,
-                              const GroundOptions &options)
+        /// A patch's samples as separate coordinate arrays, relative to the patch's first sample: the scoring
+        /// loop, which RANSAC runs for every candidate, then vectorises (floats are ample for metres here).
+        struct PatchCoordinates
         {
-            PlaneScore score;
-            std::size_t below = 0;
-            for (const Eigen::Vector3d &sample : samples)
+            std::vector<float> x, y, z;
+            Eigen::Vector3d origin = Eigen::Vector3d::Zero();
+            void assign(const std::vector<Eigen::Vector3d> &samples)
             {
-                const double residual = sample.z() - plane.heightAt(sample);
-                if (std::abs(residual) <= options.inlier_distance)
-                    ++score.inliers;
-                else if (residual < 0.0)
-                    ++below;
+                origin = samples.empty() ? Eigen::Vector3d::Zero() : samples.front();
+                x.resize(samples.size());
+                y.resize(samples.size());
+                z.resize(samples.size());
+                for (std::size_t i = 0; i < samples.size(); ++i)
+                {
+                    x[i] = static_cast<float>(samples[i].x() - origin.x());
+                    y[i] = static_cast<float>(samples[i].y() - origin.y());
+                    z[i] = static_cast<float>(samples[i].z() - origin.z());
+                }
             }
-            score.score = static_cast<double>(score.inliers) - options.below_weight * static_cast<double>(below);
-            return score;
-        }
+        };
 
-        std::size_t countBelow(const PlaneFit &plane, const std::vector<Eigen::Vector3d> &samples, double distance)
+        PlaneScore scorePlane(const PlaneFit &plane, const PatchCoordinates &patch, const GroundOptions &options)
         {
-            return static_cast<std::size_t>(std::count_if(samples.begin(), samples.end(), [&](const Eigen::Vector3d &p) {
-                return p.z() - plane.heightAt(p) < -distance;
-            }));
+            // The plane in the patch's relative coordinates: z' = a x' + b y' + c'.
+            const float a = static_cast<float>(plane.a), b = static_cast<float>(plane.b);
+            const float c = static_cast<float>(plane.heightAt(patch.origin) - patch.origin.z());
+            const float distance = static_cast<float>(options.inlier_distance);
+            int inliers = 0, below = 0;
+            const std::size_t n = patch.x.size();
+            for (std::size_t i = 0; i < n; ++i)
+            {
+                const float residual = patch.z[i] - (a * patch.x[i] + b * patch.y[i] + c);
+                inliers += std::abs(residual) <= distance ? 1 : 0;
+                below += residual < -distance ? 1 : 0;
+            }
+            PlaneScore score;
+            score.inliers = static_cast<std::size_t>(inliers);
+            score.below = static_cast<std::size_t>(below);
+            score.score = static_cast<double>(inliers) - options.below_weight * static_cast<double>(below);
+            return score;
         }
 
         std::vector<Eigen::Vector3d> inliersOf(const PlaneFit &plane, const std::vector<Eigen::Vector3d> &samples,
@@ -142,7 +161,8 @@ namespace trav::labels
             return static_cast<int>(std::ceil(std::log(1.0 - confidence) / std::log(1.0 - all_inliers)));
         }
 
-        std::optional<PlaneFit> bestRansacPlane(const std::vector<Eigen::Vector3d> &samples, const GroundOptions &options,
+        std::optional<PlaneFit> bestRansacPlane(const std::vector<Eigen::Vector3d> &samples,
+                                                const PatchCoordinates &coordinates, const GroundOptions &options,
                                                 SplitMix64 &random)
         {
             const double max_slope = std::tan(options.max_slope_deg * kPi / 180.0);
@@ -159,7 +179,7 @@ namespace trav::labels
                 const std::optional<PlaneFit> plane = planeThrough(samples[i], samples[j], samples[k]);
                 if (!plane || plane->a * plane->a + plane->b * plane->b > max_slope_squared)
                     continue;
-                const PlaneScore score = scorePlane(*plane, samples, options);
+                const PlaneScore score = scorePlane(*plane, coordinates, options);
                 if (score.score > best_score)
                 {
                     best_score = score.score;
@@ -233,13 +253,14 @@ namespace trav::labels
             }
         }
 
-        std::vector<Eigen::Vector3d> patchSamples(std::size_t cell, double radius) const
+        /// The samples of the cells whose centres lie within `radius` of `cell`'s, into `patch` (cleared first).
+        void patchSamples(std::size_t cell, double radius, std::vector<Eigen::Vector3d> &patch) const
         {
             const int side = surface_.cells_per_side_;
             const int cx = static_cast<int>(cell % side), cy = static_cast<int>(cell / side);
             const int reach = static_cast<int>(std::ceil(radius / options_.cell_size));
             const double reach_squared = std::pow(radius / options_.cell_size, 2);
-            std::vector<Eigen::Vector3d> patch;
+            patch.clear();
             for (int dy = -reach; dy <= reach; ++dy)
                 for (int dx = -reach; dx <= reach; ++dx)
                 {
@@ -250,11 +271,10 @@ namespace trav::labels
                     if (has_sample_[other])
                         patch.push_back(samples_[other]);
                 }
-            return patch;
         }
 
         /// The ground plane of a cell from the patch of `radius`, then (if that fails) of fallback_radius.
-        GroundSurface::Plane fitCell(std::size_t cell) const
+        GroundSurface::Plane fitCell(std::size_t cell)
         {
             std::optional<PlaneFit> plane = fitPatch(cell, options_.fit_radius);
             if (!plane && options_.fallback_radius > options_.fit_radius)
@@ -266,13 +286,15 @@ namespace trav::labels
 
         /// RANSAC, then least squares on the inliers; std::nullopt when the patch is too small, the plane too
         /// steep, its inliers too few, or too many samples lie below it (then it is not the ground).
-        std::optional<PlaneFit> fitPatch(std::size_t cell, double radius) const
+        std::optional<PlaneFit> fitPatch(std::size_t cell, double radius)
         {
-            const std::vector<Eigen::Vector3d> patch = patchSamples(cell, radius);
+            std::vector<Eigen::Vector3d> &patch = patch_;
+            patchSamples(cell, radius, patch);
             if (static_cast<int>(patch.size()) < options_.min_patch_cells)
                 return std::nullopt;
             SplitMix64 random((static_cast<std::uint64_t>(options_.seed) << 32) ^ static_cast<std::uint64_t>(cell));
-            const std::optional<PlaneFit> candidate = bestRansacPlane(patch, options_, random);
+            coordinates_.assign(patch);
+            const std::optional<PlaneFit> candidate = bestRansacPlane(patch, coordinates_, options_, random);
             if (!candidate)
                 return std::nullopt;
             const std::optional<PlaneFit> refined =
@@ -281,10 +303,10 @@ namespace trav::labels
                 return std::nullopt;
             const double max_slope = std::tan(options_.max_slope_deg * kPi / 180.0);
             const double samples = static_cast<double>(patch.size());
-            const std::size_t inliers = inliersOf(*refined, patch, options_.inlier_distance).size();
-            const std::size_t below = countBelow(*refined, patch, options_.inlier_distance);
-            if (refined->slope() > max_slope || static_cast<double>(inliers) < std::max(3.0, options_.min_inlier_fraction * samples) ||
-                static_cast<double>(below) > options_.max_below_fraction * samples)
+            const PlaneScore fit = scorePlane(*refined, coordinates_, options_);
+            if (refined->slope() > max_slope ||
+                static_cast<double>(fit.inliers) < std::max(3.0, options_.min_inlier_fraction * samples) ||
+                static_cast<double>(fit.below) > options_.max_below_fraction * samples)
                 return std::nullopt;
             return refined;
         }
@@ -294,6 +316,9 @@ namespace trav::labels
         std::vector<std::vector<Eigen::Vector3d>> lowest_;
         std::vector<Eigen::Vector3d> samples_;
         std::vector<bool> has_sample_;
+        /// Scratch for fitPatch (one builder serves one estimate() call on one thread).
+        std::vector<Eigen::Vector3d> patch_;
+        PatchCoordinates coordinates_;
     };
 
     std::string GroundOptions::validate() const

@@ -304,7 +304,20 @@ namespace trav
 
         outcome = runCommand("eval --drive " + path("drive") + " --pred " + path("adaptive"));
         ASSERT_EQ(outcome.exit_code, 0) << outcome.output;
-        EXPECT_TRUE(fs::exists(dir / "adaptive" / "eval" / "metrics.json"));
+        for (const char *file : {"metrics.json", "curves.png", "reliability.png"})
+            EXPECT_TRUE(fs::exists(dir / "adaptive" / "eval" / file)) << file;
+        std::ifstream metrics_file(dir / "adaptive" / "eval" / "metrics.json");
+        const nlohmann::json metrics = nlohmann::json::parse(metrics_file);
+        EXPECT_EQ(metrics.at("calibration").at("bins").size(), 10u);
+        EXPECT_TRUE(run.at("memory").contains("rss_mib_at_end"));
+
+        // The live embedding example: perception on one thread, replanning on the other, on the same drive.
+        const std::string embed = std::string(TRAV_EMBED_LIVE_EXAMPLE) + " " + path("drive") + " " + path("model") +
+                                  " 30 0 > " + path("embed.txt") + " 2>&1";
+        EXPECT_EQ(std::system(embed.c_str()), 0);
+        std::ifstream embed_file(path("embed.txt"));
+        const std::string embed_output((std::istreambuf_iterator<char>(embed_file)), std::istreambuf_iterator<char>());
+        EXPECT_NE(embed_output.find("replans solved"), std::string::npos) << embed_output;
 
         // Bad input: a model folder that is not one, an unknown prototype mode; nothing written.
         outcome = runCommand("run --drive " + path("drive") + " --model " + path("data") + " --out " + path("bad"));
