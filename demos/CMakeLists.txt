@@ -20,6 +20,7 @@ add_executable(trav
   trav/BenchCommand.cpp
   trav/ExportCostmapCommand.cpp
   trav/EvalCommand.cpp
+  trav/CalibrateCommand.cpp
 )
 target_link_libraries(trav PRIVATE trav_app trav_eval CLI11::CLI11 trav_warnings)
 if(TARGET trav_dataset)

@@ -5,6 +5,7 @@
 
 #include "trav/core/Error.h"
 #include "trav/drive/Drive.h"
+#include "trav/eval/Calibration.h"
 #include "trav/eval/PredictionImage.h"
 #include "trav/io/AtomicFile.h"
 #include "trav/io/CostmapExport.h"
@@ -184,6 +185,8 @@ namespace trav::app
         layer_options.bev.rows = model.config().bev_rows;
         layer_options.bev.cols = model.config().bev_cols;
         layer_options.bev.resolution = model.config().resolution;
+        if (!options.calibration.empty())
+            layer_options.calibration = eval::loadCalibration(options.calibration);
         online::PrototypeBank bank = initialBank(options, model.config().feature_dim);
         prepareOutput(options.out);
 
@@ -232,6 +235,7 @@ namespace trav::app
                 request.goal = {options.goal->x(), options.goal->y(),
                                 std::atan2(options.goal->y() - start.y, options.goal->x() - start.x)};
                 request.planner = "hybrid_astar";
+                request.seed.reset();  // Hybrid-A* is deterministic; OMPL would refuse a reseed every frame
                 request.options = options.planning;
                 request.time_limit = options.plan_time;
                 try
@@ -307,6 +311,7 @@ namespace trav::app
         run["method"] = options.method.empty() ? "trav-" + std::string(online::toString(options.mode)) : options.method;
         run["frames"] = summary.frames;
         run["model"] = options.model;
+        run["calibration"] = options.calibration.empty() ? nlohmann::ordered_json() : nlohmann::ordered_json(options.calibration);
         run["device"] = options.device;
         run["published"] = summary.published;
         run["timings"] = timings;

@@ -30,6 +30,8 @@ namespace trav::app
         /// (Fixed: the training set's prototypes).
         std::string bank;
         std::string method;  ///< run.json's `method`; empty: "trav-<mode>"
+        /// \brief A calibration.json (`trav calibrate`) applied to T; empty: T uncalibrated.
+        std::string calibration;
         online::CostLayerOptions layer;
         /// \brief Replan to this odom-frame goal [m] every frame (heading: from the vehicle towards it).
         std::optional<Eigen::Vector2d> goal;

@@ -59,7 +59,8 @@ namespace trav::app
         requireValidEndpoint(request.start, "start");
         requireValidEndpoint(request.goal, "goal");
         ompl::geometric::SimpleSetup &ss = *planning_.setup;
-        ompl::RNG::setSeed(request.seed);
+        if (request.seed)
+            ompl::RNG::setSeed(*request.seed);
 
         planners::PlannerHints hints;
         hints.cell_size = cellSize();

@@ -7,6 +7,7 @@
 #include "trav/plugin/TraversabilitySetup.h"
 
 #include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -22,7 +23,9 @@ namespace trav::app
         plugin::PlanningOptions options;
         double time_limit = 1.0;       ///< [s]
         double goal_tolerance = 0.05;  ///< goal region threshold, in the space's distance [m (+ rad)]
-        unsigned int seed = 1;         ///< OMPL's random seed, for sampling planners
+        /// \brief OMPL's random seed, for sampling planners. OMPL seeds once per process (a later setSeed only
+        /// logs an error), so repeated solves in one process (trav run) leave it unset.
+        std::optional<unsigned int> seed = 1;
     };
 
     /// \brief What came out.

@@ -15,6 +15,7 @@ namespace trav::app
     void addBenchCommand(CLI::App &app, CommandRunner &run);
     void addExportCostmapCommand(CLI::App &app, CommandRunner &run);
     void addEvalCommand(CLI::App &app, CommandRunner &run);
+    void addCalibrateCommand(CLI::App &app, CommandRunner &run);
 #ifdef TRAV_HAVE_PERCEPTION
     void addSimulateCommand(CLI::App &app, CommandRunner &run);
     void addBevCommand(CLI::App &app, CommandRunner &run);

@@ -66,6 +66,8 @@ namespace trav::app
                             "adaptive (learn while driving) or fixed (the training set's, never updated)")
             ->capture_default_str();
         command->add_option("--bank", cli->options.bank, "start from this prototype bank (prototypes.json)");
+        command->add_option("--calibration", cli->options.calibration,
+                            "apply this calibration of T (trav calibrate's calibration.json)");
         command->add_option("--device", cli->options.device, "cpu, cuda or cuda:N")->capture_default_str();
         command->add_option("--plan", cli->plan, "replan with Hybrid-A* to this odom goal x,y [m] every frame");
         command->add_option("--plan-time", cli->options.plan_time, "Hybrid-A* time limit per frame [s]")

@@ -17,6 +17,7 @@ int main(int argc, char **argv)
     trav::app::addBenchCommand(app, run);
     trav::app::addExportCostmapCommand(app, run);
     trav::app::addEvalCommand(app, run);
+    trav::app::addCalibrateCommand(app, run);
 #ifdef TRAV_HAVE_PERCEPTION
     trav::app::addSimulateCommand(app, run);
     trav::app::addBevCommand(app, run);

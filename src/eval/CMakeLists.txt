@@ -11,6 +11,7 @@ add_library(trav_eval
   EvaluationReport.cpp
   CurvePlot.cpp
   Reliability.cpp
+  Calibration.cpp
 )
 add_library(trav::eval ALIAS trav_eval)
 set_target_properties(trav_eval PROPERTIES EXPORT_NAME eval OUTPUT_NAME trav_eval)

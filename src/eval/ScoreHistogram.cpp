@@ -17,11 +17,11 @@ namespace trav::eval
         }
     }  // namespace
 
-    void ScoreHistogram::add(std::uint8_t code, bool traversable)
+    void ScoreHistogram::add(std::uint8_t code, bool traversable, std::uint64_t count)
     {
         if (code == kUnobservedCode)
             throw InputError("prediction code 255 (unobserved) cannot be scored");
-        ++(traversable ? positives_ : negatives_)[code];
+        (traversable ? positives_ : negatives_)[code] += count;
     }
 
     ScoreHistogram::FrameCounts ScoreHistogram::addFrame(const cv::Mat &ground_truth, const cv::Mat &prediction)

@@ -8,7 +8,7 @@ target_include_directories(trav_online PUBLIC
   $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include>
   $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
 target_link_libraries(trav_online
-  PUBLIC trav_learning trav_core trav_bev trav_labels opencv_core
+  PUBLIC trav_learning trav_core trav_bev trav_labels trav_eval opencv_core
   PRIVATE nlohmann_json::nlohmann_json $<BUILD_INTERFACE:trav_warnings>)
 
 set(TRAV_EXPORTED_TARGETS ${TRAV_EXPORTED_TARGETS} trav_online PARENT_SCOPE)

@@ -204,7 +204,11 @@ namespace trav::online
                 auto *t = result.traversability.ptr<float>(row);
                 for (int col = 0; col < image.observed.cols; ++col)
                     if (seen[col] != 0)
+                    {
                         t[col] = options_.mapping(s[static_cast<std::size_t>(row) * image.observed.cols + col]);
+                        if (options_.calibration)
+                            t[col] = (*options_.calibration)(t[col]);
+                    }
             }
         }
         else

@@ -1,5 +1,5 @@
 trav_add_test(trav_eval_tests
-  SOURCES BinaryMetricsTest.cpp ScoreHistogramTest.cpp ReliabilityTest.cpp DriveEvaluationTest.cpp EvalTestDrive.cpp
+  SOURCES BinaryMetricsTest.cpp ScoreHistogramTest.cpp ReliabilityTest.cpp CalibrationTest.cpp DriveEvaluationTest.cpp EvalTestDrive.cpp
   LIBS trav::eval opencv_core opencv_imgcodecs nlohmann_json::nlohmann_json)
 
 if(TRAV_BUILD_DEMOS)

@@ -25,9 +25,9 @@ namespace trav::eval
             std::uint64_t scored = 0;    ///< of these, cells with a prediction (not 255)
         };
 
-        /// \brief Adds one sample: prediction code `code` (0..254) of a cell whose class is `traversable`.
+        /// \brief Adds `count` samples: prediction code `code` (0..254) of cells whose class is `traversable`.
         /// \throws InputError when `code` > 254.
-        void add(std::uint8_t code, bool traversable);
+        void add(std::uint8_t code, bool traversable, std::uint64_t count = 1);
 
         /// \brief Adds every cell of a frame where the ground truth is 0 or 255 and the prediction is not
         /// 255. Both images CV_8UC1 of the same size; ground truth values 0, 128, 255 only.

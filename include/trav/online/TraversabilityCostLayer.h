@@ -11,6 +11,7 @@
 #include "trav/drive/Drive.h"
 #include "trav/drive/DriveSpec.h"
 #include "trav/drive/PointCloud.h"
+#include "trav/eval/Calibration.h"
 #include "trav/labels/ObstacleDetector.h"
 #include "trav/labels/WheelTrackLabeller.h"
 #include "trav/learning/TraversabilityModel.h"
@@ -48,6 +49,9 @@ namespace trav::online
         bev::BevOptions bev;
         PrototypeBankOptions prototypes;
         SimilarityMapping mapping;
+        /// \brief Applied to T after `mapping` (before the obstacle override) when set: a calibration fitted on
+        /// an earlier run's self-supervised labels (`trav calibrate`, eval::fitIsotonicCalibration).
+        std::optional<eval::IsotonicCalibration> calibration;
         /// \brief Wheel tracks of the current and past poses only (future_* are forced to 0: this runs live).
         labels::WheelTrackOptions wheels;
         /// \brief The most wheel-track pixels fed to the prototype queue per frame (a random subset,
