@@ -154,9 +154,15 @@ namespace trav::labels
              positiveProblem("surface_fit_radius", surface_fit_radius),
              rangeProblem("surface_max_thickness", surface_max_thickness, 1e-6, 1.0),
              rangeProblem("surface_depth", surface_depth, 0.0, 1.0),
-             rangeProblem("surface_label_radius", surface_label_radius, 0.0, 1.0)});
+             rangeProblem("surface_label_radius", surface_label_radius, 0.0, 1.0),
+             positiveProblem("forget_distance", forget_distance)});
         if (!problem.empty())
             return problem;
+        if (forget_every_scans < 0)
+            return "forget_every_scans: must be >= 0 (0: never forget), got " + std::to_string(forget_every_scans);
+        if (forget_every_scans > 0 && forget_distance < max_range)
+            return "forget_distance: must be >= max_range (" + std::to_string(max_range) + " m) or the map forgets what "
+                   "the sensor still sees, got " + std::to_string(forget_distance);
         if (max_height <= min_height)
             return "max_height: must be > min_height = " + std::to_string(min_height) + ", got " +
                    std::to_string(max_height);
@@ -218,6 +224,30 @@ namespace trav::labels
                 ever_hit.insert(key);
             }
             ++scans;
+        }
+
+        /// Drops the voxels farther than `distance` [m] (horizontally) from `position` (odom): the map then holds
+        /// the evidence around the vehicle only, so memory stays bounded over a drive of any length. The octree
+        /// is rebuilt from the kept voxels (deleting leaves one by one could remove a pruned parent).
+        void forgetFarFrom(const Eigen::Vector3d &position, double distance)
+        {
+            std::vector<std::pair<octomap::OcTreeKey, float>> kept;
+            octomap::KeySet kept_keys;
+            for (const octomap::OcTreeKey &key : ever_hit)
+            {
+                const octomap::point3d p = tree.keyToCoord(key);
+                if (std::hypot(p.x() - position.x(), p.y() - position.y()) > distance)
+                    continue;
+                kept_keys.insert(key);
+                if (const octomap::OcTreeNode *node = tree.search(key))
+                    kept.emplace_back(key, node->getLogOdds());
+            }
+            if (kept_keys.size() == ever_hit.size())
+                return;
+            tree.clear();
+            for (const auto &[key, log_odds] : kept)
+                tree.setNodeValue(key, log_odds);
+            ever_hit.swap(kept_keys);
         }
 
         /// Per grid cell: whether the cell's in-band returns of `evidence` are confirmed, i.e.
@@ -315,6 +345,8 @@ namespace trav::labels
                                             sensor_origin_vehicle, occupied)
                 : octomap::KeySet();
         map_->update(passed, occupied);
+        if (options_.forget_every_scans > 0 && map_->scans % static_cast<std::size_t>(options_.forget_every_scans) == 0)
+            map_->forgetFarFrom(T_odom_vehicle.translation(), options_.forget_distance);
     }
 
     ObstacleLabels ObstacleDetector::confirm(const ScanEvidence &evidence, const Eigen::Isometry3d &T_odom_vehicle) const

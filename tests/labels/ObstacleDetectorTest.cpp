@@ -211,6 +211,33 @@ namespace trav::labels
             EXPECT_EQ(cleared.scanCount(), 4u);
         }
 
+        TEST(ObstacleDetector, ForgetsEvidenceFarBehindTheVehicle)
+        {
+            const Scene scene;
+            const Eigen::Vector3f cluster_centre(8.1f, 2.1f, 1.1f);
+            std::vector<Eigen::Vector3f> with_cluster = sweep(scene, Eigen::Isometry3d::Identity());
+            for (const Eigen::Vector3f &p : returnCluster(cluster_centre))
+                with_cluster.push_back(p);
+            const Eigen::Vector3d origin = lidarMount().translation();
+            ObstacleOptions options;
+            options.forget_every_scans = 4;
+            ObstacleDetector detector(options);
+            for (int frame = 0; frame < 3; ++frame)
+                detector.addScan(with_cluster, Eigen::Isometry3d::Identity(), origin);
+            EXPECT_GT(detector.occupancyAt(cluster_centre.cast<double>()), 0.9);
+            // The fourth scan, 100 m away (its returns there): at the check the cluster is 100 m behind.
+            Eigen::Isometry3d far = Eigen::Isometry3d::Identity();
+            far.translation().x() = 100.0;
+            detector.addScan(with_cluster, far, origin);
+            EXPECT_DOUBLE_EQ(detector.occupancyAt(cluster_centre.cast<double>()), 0.5);  // forgotten: unknown
+            EXPECT_GT(detector.occupancyAt((far * cluster_centre.cast<double>())), 0.5);  // what it saw there stays
+
+            options.forget_distance = options.max_range - 1.0;
+            EXPECT_NE(options.validate().find("forget_distance"), std::string::npos);
+            options.forget_every_scans = -1;
+            EXPECT_NE(options.validate().find("forget_every_scans"), std::string::npos);
+        }
+
         TEST(ObstacleDetector, APersistentLowObstacleIsLabelledAsFramesAccumulate)
         {
             // 0.6 m high: only 0.3 m of it lies above min_height, a few voxels per cell; seen from a vehicle

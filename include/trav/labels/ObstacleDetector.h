@@ -72,6 +72,12 @@ namespace trav::labels
         /// cluster, must be seen again in later frames (one voxel alone reaches 0.97 after five hits, clamped
         /// at clamp_max).
         double confidence_threshold = 0.97;
+        /// \brief Every this many scans, voxels farther than forget_distance from the vehicle are dropped, so the
+        /// map's memory stays bounded however long the drive; >= 0 (0: keep everything).
+        int forget_every_scans = 50;
+        /// \brief [m], >= max_range: evidence within it is kept (a place driven past and revisited later starts
+        /// afresh).
+        double forget_distance = 60.0;
 
         /// \brief Empty when valid, else what is wrong, naming the option (e.g. "ground.cell_size: ...").
         std::string validate() const;
