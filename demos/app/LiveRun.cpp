@@ -12,6 +12,7 @@
 #include "trav/learning/TraversabilityModel.h"
 #include "trav/plugin/CostLayer.h"
 
+#include <ATen/Parallel.h>
 #include <nlohmann/json.hpp>
 #include <opencv2/imgproc.hpp>
 
@@ -167,6 +168,8 @@ namespace trav::app
             return "preview_frames: must be >= 1";
         if (!(plan_time > 0.0))
             return "plan_time: must be > 0 [s]";
+        if (threads < 0)
+            return "threads: must be >= 0 (0: LibTorch's default), got " + std::to_string(threads);
         if (goal && !goal->allFinite())
             return "goal: must be finite";
         if (std::string problem = layer.validate(); !problem.empty())
@@ -178,6 +181,8 @@ namespace trav::app
     {
         throwIfInvalid(options, "trav run");
         const drive::Drive drive = drive::Drive::open(options.drive);
+        if (options.threads > 0)
+            at::set_num_threads(options.threads);
         learning::InferenceOptions inference;
         inference.device = options.device;
         learning::TraversabilityModel model = learning::TraversabilityModel::load(options.model, inference);
@@ -199,8 +204,8 @@ namespace trav::app
         std::vector<cv::Mat> preview_rows;
         std::ostringstream plans_csv;
         plans_csv << "stem,solved,exact,cost,length_m,time_s,note\n";
-        const std::vector<std::string> stages = {"bev", "inference", "prototypes", "traversability", "obstacles",
-                                                 "publish", "end_to_end"};
+        const std::vector<std::string> stages = {"bev",       "inference",      "prototypes", "traversability",
+                                                 "obstacles", "obstacles_wait", "publish",    "end_to_end"};
         std::vector<std::vector<double>> stage_ms(stages.size());
         LiveRunSummary summary;
         nlohmann::json notes = nlohmann::json::array();
@@ -216,8 +221,8 @@ namespace trav::app
                                          result.observed);
             writePngAtomically((out / "cost" / (frame.stem + ".png")).string(), nav2Costs(result));
             const online::CostLayerTimings &t = result.timings;
-            const double values[] = {t.bev_ms, t.inference_ms, t.prototypes_ms, t.traversability_ms,
-                                     t.obstacles_ms, t.publish_ms, t.total_ms};
+            const double values[] = {t.bev_ms,       t.inference_ms,      t.prototypes_ms, t.traversability_ms,
+                                     t.obstacles_ms, t.obstacles_wait_ms, t.publish_ms,    t.total_ms};
             for (std::size_t s = 0; s < stages.size(); ++s)
                 stage_ms[s].push_back(values[s]);
             summary.prototypes.push_back(result.prototypes);

@@ -25,6 +25,9 @@ namespace trav::app
         std::string model;  ///< `trav train` output folder
         std::string out;    ///< output folder (created; must be empty or absent)
         std::string device = "cpu";
+        /// \brief LibTorch intra-op CPU threads (0: LibTorch's default), >= 0. One by default: on a 2-core CPU
+        /// the obstacle detector runs on the other core (docs/BENCHMARKS.md, "The live loop").
+        int threads = 1;
         online::PrototypeMode mode = online::PrototypeMode::Adaptive;
         /// \brief The bank to start from; empty: a fresh queue (Adaptive) or `<model>/prototypes.json`
         /// (Fixed: the training set's prototypes).

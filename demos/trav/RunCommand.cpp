@@ -69,6 +69,10 @@ namespace trav::app
         command->add_option("--calibration", cli->options.calibration,
                             "apply this calibration of T (trav calibrate's calibration.json)");
         command->add_option("--device", cli->options.device, "cpu, cuda or cuda:N")->capture_default_str();
+        command->add_option("--threads", cli->options.threads, "LibTorch CPU threads (0: its default)")
+            ->capture_default_str();
+        command->add_flag("!--sequential-obstacles", cli->options.layer.concurrent_obstacles,
+                          "run the obstacle detector after the network on one thread (default: beside it)");
         command->add_option("--plan", cli->plan, "replan with Hybrid-A* to this odom goal x,y [m] every frame");
         command->add_option("--plan-time", cli->options.plan_time, "Hybrid-A* time limit per frame [s]")
             ->capture_default_str();

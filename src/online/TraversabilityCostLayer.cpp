@@ -11,6 +11,7 @@
 
 #include <algorithm>
 #include <chrono>
+#include <future>
 #include <cmath>
 #include <numeric>
 
@@ -113,6 +114,11 @@ namespace trav::online
             throw InputError("cost layer: the prototype bank has " + std::to_string(bank_.dimension()) +
                              "-dimensional prototypes, the model " + std::to_string(model_.config().feature_dim) +
                              "-dimensional features");
+        // One pass on an empty BEV: the backends pick and build their kernels on the first call (hundreds of
+        // ms), which belongs to start-up, not to the first frame.
+        const c10::InferenceMode inference;
+        const learning::NetworkConfig &config = model_.config();
+        model_.features(at::zeros({config.inputChannels(), config.bev_rows, config.bev_cols}));
     }
 
     void TraversabilityCostLayer::rememberPose(double stamp, const Eigen::Isometry3d &T_odom_vehicle)
@@ -154,6 +160,23 @@ namespace trav::online
         CostLayerFrame result;
         result.has_pose = frame.T_odom_vehicle.has_value();
         result.has_points = !frame.sweep.xyz.empty();
+
+        // The LiDAR obstacle detector needs only the sweep and the pose: it runs on its own thread beside the
+        // BEV and the network (its detector is touched by that thread alone until get()).
+        std::future<cv::Mat> sure_obstacles;
+        if (options_.obstacle_override && result.has_points && frame.T_odom_vehicle)
+        {
+            // `result` outlives the future (declared before it: the future's destructor waits for the task).
+            sure_obstacles = std::async(
+                options_.concurrent_obstacles ? std::launch::async : std::launch::deferred,
+                [this, &result, sweep = &frame.sweep, pose = *frame.T_odom_vehicle] {
+                    const Clock::time_point begin = Clock::now();
+                    const std::vector<Eigen::Vector3f> points = labels::pointsInVehicleFrame(sweep->xyz, T_vehicle_lidar_);
+                    cv::Mat mask = obstacles_.addScan(points, pose, T_vehicle_lidar_.translation()).non_traversable;
+                    result.timings.obstacles_ms = millisecondsSince(begin);
+                    return mask;
+                });
+        }
 
         // Section III-A: the BEV of the fused sweeps.
         Clock::time_point stage = Clock::now();
@@ -215,19 +238,17 @@ namespace trav::online
             result.notes.push_back("no prototype yet: every observed cell has T = 0 until the wheels touch observed ground");
         result.timings.traversability_ms = millisecondsSince(stage);
 
-        // Sure obstacles of this frame win over similarity.
-        stage = Clock::now();
+        // Sure obstacles of this frame win over similarity (only with a pose: the detector accumulates its
+        // occupancy map in the odom frame).
         result.lethal = cv::Mat::zeros(image.observed.size(), CV_8UC1);
-        // (Only with a pose: the detector accumulates its occupancy map in the odom frame.)
-        if (options_.obstacle_override && result.has_points && frame.T_odom_vehicle)
+        if (sure_obstacles.valid())
         {
-            const std::vector<Eigen::Vector3f> points = labels::pointsInVehicleFrame(frame.sweep.xyz, T_vehicle_lidar_);
-            const labels::ObstacleLabels obstacles =
-                obstacles_.addScan(points, *frame.T_odom_vehicle, T_vehicle_lidar_.translation());
-            obstacles.non_traversable.copyTo(result.lethal, image.observed);
+            stage = Clock::now();
+            const cv::Mat obstacles = sure_obstacles.get();  // rethrows what the detector threw
+            result.timings.obstacles_wait_ms = millisecondsSince(stage);
+            obstacles.copyTo(result.lethal, image.observed);
             result.traversability.setTo(0.0F, result.lethal);
         }
-        result.timings.obstacles_ms = millisecondsSince(stage);
 
         stage = Clock::now();
         if (frame.T_odom_vehicle && publish_)

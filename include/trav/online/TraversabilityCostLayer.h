@@ -60,6 +60,9 @@ namespace trav::online
         unsigned seed = 1;  ///< for the subset above
         /// \brief Sure LiDAR obstacles of the current frame override T to 0 (and mark the map lethal).
         bool obstacle_override = true;
+        /// \brief Run the obstacle detector on its own thread while the BEV, the network and the queue run on
+        /// the caller's (they are independent until the override); false: in sequence, on the caller's thread.
+        bool concurrent_obstacles = true;
         labels::ObstacleOptions obstacles;
         OdomMapOptions map;
         /// \brief Poses kept for the wheel tracks [s] beyond wheels.past_seconds (older ones are dropped).
@@ -88,7 +91,8 @@ namespace trav::online
         double inference_ms = 0.0;     ///< the network
         double prototypes_ms = 0.0;    ///< wheel tracks + sampling + CRP update
         double traversability_ms = 0.0;  ///< similarity to the queue + mapping
-        double obstacles_ms = 0.0;     ///< the LiDAR obstacle override
+        double obstacles_ms = 0.0;     ///< the LiDAR obstacle detector (concurrent: on its own thread)
+        double obstacles_wait_ms = 0.0;  ///< the caller's wait for it after the queue (0 when it was done)
         double publish_ms = 0.0;       ///< projection to the odom map + publication
         double total_ms = 0.0;
     };
