@@ -11,8 +11,8 @@
 
 #include <algorithm>
 #include <chrono>
-#include <future>
 #include <cmath>
+#include <future>
 #include <numeric>
 
 namespace trav::online
