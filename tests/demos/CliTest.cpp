@@ -311,6 +311,18 @@ namespace trav
         EXPECT_EQ(metrics.at("calibration").at("bins").size(), 10u);
         EXPECT_TRUE(run.at("memory").contains("rss_mib_at_end"));
 
+        // Calibration from the self-supervised labels, then a run that applies it.
+        outcome = runCommand("calibrate --data " + path("data") + " --pred " + path("adaptive"));
+        ASSERT_EQ(outcome.exit_code, 0) << outcome.output;
+        ASSERT_TRUE(fs::exists(dir / "adaptive" / "calibration.json"));
+        outcome = runCommand("run --drive " + path("drive") + " --model " + path("model") + " --out " +
+                             path("calibrated") + " --calibration " + path("adaptive/calibration.json"));
+        ASSERT_EQ(outcome.exit_code, 0) << outcome.output;
+        std::ifstream calibrated_file(dir / "calibrated" / "run.json");
+        EXPECT_EQ(nlohmann::json::parse(calibrated_file).at("calibration"), path("adaptive/calibration.json"));
+        outcome = runCommand("calibrate --data " + path("missing") + " --pred " + path("adaptive"));
+        EXPECT_EQ(outcome.exit_code, 2) << outcome.output;
+
         // The live embedding example: perception on one thread, replanning on the other, on the same drive.
         const std::string embed = std::string(TRAV_EMBED_LIVE_EXAMPLE) + " " + path("drive") + " " + path("model") +
                                   " 30 0 > " + path("embed.txt") + " 2>&1";
