@@ -22,6 +22,9 @@ loss:
   recluster_every_steps: 25
   pixels_per_class: 256
   warmup_epochs: 4
+  use_contrast: true
+  use_cluster: true
+  use_unlabel: true
 augmentation:
   flips: true
   rotations: true

@@ -25,6 +25,9 @@ loss:
   recluster_every_steps: 100
   pixels_per_class: 512       # pixels sampled per batch and class (bounds memory)
   warmup_epochs: 60           # E of lambda = min(1, epoch / E)
+  use_contrast: true          # the loss terms (Table II ablations: L1, L2, L3); at least one
+  use_cluster: true
+  use_unlabel: true
 augmentation:
   flips: true
   rotations: true             # 90-degree turns (labels follow)

@@ -255,7 +255,8 @@ namespace trav::learning
             at::Generator generator = at::detail::createCPUGenerator(config_.seed * 7919ull + static_cast<std::uint64_t>(epoch));
             std::vector<std::size_t> order = train_frames_;
             std::shuffle(order.begin(), order.end(), rng);
-            const double lambda = lossWeight(epoch, config_.loss.warmup_epochs);
+            const LossConfig &terms = config_.loss;
+            const double lambda = terms.use_contrast ? lossWeight(epoch, config_.loss.warmup_epochs) : 1.0;
             net->train();
             for (std::int64_t b = 0; b < steps_per_epoch; ++b)
             {
@@ -277,8 +278,9 @@ namespace trav::learning
                 const at::Tensor z_unlabel = samplePixels(features, label.eq(kLabelUnlabelled), most, generator);
                 queue_trav.push(z_trav);
                 queue_untrav.push(z_untrav);
-                if ((prototypes_trav.empty() || step % config_.loss.recluster_every_steps == 0) && queue_trav.size() > 0 &&
-                    queue_untrav.size() > 0)
+                const bool prototype_terms = terms.use_cluster || terms.use_unlabel;
+                if (prototype_terms && (prototypes_trav.empty() || step % config_.loss.recluster_every_steps == 0) &&
+                    queue_trav.size() > 0 && queue_untrav.size() > 0)
                 {
                     // Eq. 6: M clusterings of each queue.
                     prototypes_trav = prototypeHierarchy(queue_trav.contents(), config_.loss.cluster_counts,
@@ -287,14 +289,17 @@ namespace trav::learning
                                                            config_.loss.min_samples_per_prototype, kmeans_options, generator);
                 }
                 const double tau = config_.loss.tau;
-                const at::Tensor l_contrast = contrastLoss(z_trav, z_untrav, tau);  // eq. 5
-                at::Tensor l_cluster = l_contrast * 0.0, l_unlabel = l_contrast * 0.0;
+                const at::Tensor zero = z_trav.sum() * 0.0;  // keeps the graph when a term is off
+                const at::Tensor l_contrast = terms.use_contrast ? contrastLoss(z_trav, z_untrav, tau) : zero;  // eq. 5
+                at::Tensor l_cluster = zero, l_unlabel = zero;
                 if (!prototypes_trav.empty())
                 {
-                    l_cluster = clusterLoss(z_trav, z_untrav, prototypes_trav, prototypes_untrav,
-                                            config_.loss.negative_prototypes, tau, generator);  // eq. 8
-                    l_unlabel = unlabelLoss(z_unlabel, prototypes_trav, prototypes_untrav, config_.loss.sigma,
-                                            generator);  // eq. 9-11
+                    if (terms.use_cluster)
+                        l_cluster = clusterLoss(z_trav, z_untrav, prototypes_trav, prototypes_untrav,
+                                                config_.loss.negative_prototypes, tau, generator);  // eq. 8
+                    if (terms.use_unlabel)
+                        l_unlabel = unlabelLoss(z_unlabel, prototypes_trav, prototypes_untrav, config_.loss.sigma,
+                                                generator);  // eq. 9-11
                 }
                 const at::Tensor loss = l_contrast + lambda * (l_cluster + l_unlabel);  // eq. 12
                 StepLog entry;

@@ -97,6 +97,8 @@ namespace trav::learning
             return problem("loss.pixels_per_class", "in [2, 1e6]", pixels_per_class);
         if (warmup_epochs < 0)
             return problem("loss.warmup_epochs", ">= 0", warmup_epochs);
+        if (!use_contrast && !use_cluster && !use_unlabel)
+            return "loss.use_contrast, use_cluster, use_unlabel: at least one loss term must be on";
         return "";
     }
 
@@ -188,6 +190,9 @@ namespace trav::learning
             s.read("recluster_every_steps", c.loss.recluster_every_steps);
             s.read("pixels_per_class", c.loss.pixels_per_class);
             s.read("warmup_epochs", c.loss.warmup_epochs);
+            s.read("use_contrast", c.loss.use_contrast);
+            s.read("use_cluster", c.loss.use_cluster);
+            s.read("use_unlabel", c.loss.use_unlabel);
             s.rejectUnknown();
         }
         {
@@ -241,6 +246,9 @@ namespace trav::learning
         y << YAML::Key << "recluster_every_steps" << YAML::Value << c.loss.recluster_every_steps;
         y << YAML::Key << "pixels_per_class" << YAML::Value << c.loss.pixels_per_class;
         y << YAML::Key << "warmup_epochs" << YAML::Value << c.loss.warmup_epochs;
+        y << YAML::Key << "use_contrast" << YAML::Value << c.loss.use_contrast;
+        y << YAML::Key << "use_cluster" << YAML::Value << c.loss.use_cluster;
+        y << YAML::Key << "use_unlabel" << YAML::Value << c.loss.use_unlabel;
         y << YAML::EndMap;
         y << YAML::Key << "augmentation" << YAML::Value << YAML::BeginMap;
         y << YAML::Key << "flips" << YAML::Value << c.augmentation.flips;

@@ -160,6 +160,45 @@ namespace trav::learning
         fs::remove_all(out);
     }
 
+    // Table II's ablations: a switched-off term is exactly zero in every logged step; without L1 lambda is 1.
+    TEST(Trainer, LossTermsSwitchOffForTheAblations)
+    {
+        const std::string data_dir = test::writeSyntheticBevFolder(test::freshDir("ablation_data"), 10, 32, 7);
+        TrainingConfig config = tinyTraining();
+        config.network.bev_rows = config.network.bev_cols = 32;
+        config.epochs = 2;
+        config.loss.warmup_epochs = 4;
+        const auto run = [&](bool contrast, bool cluster, bool unlabel) {
+            config.loss.use_contrast = contrast;
+            config.loss.use_cluster = cluster;
+            config.loss.use_unlabel = unlabel;
+            std::vector<TrainingProgress> steps;
+            const std::string out = test::freshDir("ablation_out");
+            const TrainingResult result =
+                Trainer(config, {data_dir}, out).run(false, [&](const TrainingProgress &p) { steps.push_back(p); });
+            EXPECT_FALSE(result.diverged) << result.message;
+            std::filesystem::remove_all(out);
+            return steps;
+        };
+        for (const TrainingProgress &p : run(true, false, false))  // L1 only
+        {
+            EXPECT_EQ(p.l_cluster, 0.0);
+            EXPECT_EQ(p.l_unlabel, 0.0);
+            EXPECT_LT(p.lambda, 1.0);
+        }
+        const std::vector<TrainingProgress> without_l1 = run(false, true, true);  // L2 + L3
+        ASSERT_FALSE(without_l1.empty());
+        for (const TrainingProgress &p : without_l1)
+        {
+            EXPECT_EQ(p.l_contrast, 0.0);
+            EXPECT_EQ(p.lambda, 1.0);
+        }
+        EXPECT_GT(without_l1.back().l_cluster, 0.0);
+        config.loss.use_contrast = config.loss.use_cluster = config.loss.use_unlabel = false;
+        EXPECT_NE(config.loss.validate().find("at least one"), std::string::npos);
+        std::filesystem::remove_all(data_dir);
+    }
+
     TEST(TrainingConfig, ReadsTheShippedConfigsAndRejectsTypos)
     {
         const TrainingConfig paper = loadTrainingConfig(std::string(TRAV_SOURCE_DIR) + "/configs/paper.yaml");
@@ -176,6 +215,11 @@ namespace trav::learning
         EXPECT_THROW(loadTrainingConfig(dir + "/typo.yaml"), InputError);
         std::ofstream(dir + "/bad.yaml") << "training:\n  epochs: -3\n";
         EXPECT_THROW(loadTrainingConfig(dir + "/bad.yaml"), InputError);
+        std::ofstream(dir + "/ablation.yaml") << "loss:\n  use_cluster: false\n  use_unlabel: false\n";
+        const TrainingConfig l1_only = loadTrainingConfig(dir + "/ablation.yaml");
+        EXPECT_TRUE(l1_only.loss.use_contrast);
+        EXPECT_FALSE(l1_only.loss.use_cluster);
+        EXPECT_FALSE(l1_only.loss.use_unlabel);
         // toYaml() reads back.
         std::ofstream(dir + "/round.yaml") << toYaml(paper);
         EXPECT_EQ(loadTrainingConfig(dir + "/round.yaml").network.backbone, Backbone::ResNet34);

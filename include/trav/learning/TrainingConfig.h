@@ -34,6 +34,12 @@ namespace trav::learning
         int pixels_per_class = 512;
         /// \brief E of lambda = min(1, epoch / E) (paper: 60 = the epochs); 0 = lambda 1 from the start.
         int warmup_epochs = 60;
+        /// \brief The loss terms used, for the paper's Table II ablations (L1 = L_contrast, L2 = L_cluster,
+        /// L3 = L_unlabel); at least one. Without L1, lambda is 1 from the start (its warm-up exists only to let
+        /// L1 shape the features before the prototype terms weigh in).
+        bool use_contrast = true;
+        bool use_cluster = true;
+        bool use_unlabel = true;
 
         std::string validate() const;
     };
