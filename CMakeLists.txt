@@ -17,6 +17,7 @@ option(TRAV_BUILD_BENCHMARKS "Build the Google Benchmark programs" ON)
 option(TRAV_INSTALL_TEST "Test the installed package with a consumer project" ON)
 option(TRAV_BUILD_PERCEPTION "Build trav::sim, trav::bev, trav::labels and trav::dataset (needs PCL and OctoMap)" ON)
 option(TRAV_BUILD_LEARNING "Build trav::learning and trav::online (the network, training, the live cost layer; needs LibTorch, skipped when not found)" ON)
+option(TRAV_SLOW_TESTS "Build the minutes-long end-to-end tests (training on a generated drive)" ON)
 option(TRAV_SANITIZE "Build with ASan + UBSan" OFF)
 option(TRAV_TSAN "Build with ThreadSanitizer" OFF)
 

@@ -6,7 +6,10 @@ trav_add_test(trav_online_tests
   SOURCES PrototypeBankTest.cpp OdomMapProjectionTest.cpp CostLayerTest.cpp
   LIBS trav::online trav::plugin trav::sim)
 
-# Training and adaptation on generated drives: one process for the whole suite, which trains once.
-trav_add_test(trav_generated_drive_learning_tests WHOLE
-  SOURCES GeneratedDriveLearningTest.cpp
-  LIBS trav::online trav::dataset trav::eval trav::sim)
+# Training and adaptation on generated drives: one process for the whole suite, which trains once
+# (~2.5 min in Release; TRAV_SLOW_TESTS).
+if(TRAV_SLOW_TESTS)
+  trav_add_test(trav_generated_drive_learning_tests WHOLE
+    SOURCES GeneratedDriveLearningTest.cpp
+    LIBS trav::online trav::dataset trav::eval trav::sim)
+endif()
