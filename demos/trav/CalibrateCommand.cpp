@@ -46,16 +46,19 @@ namespace trav::app
             if (stems.empty())
                 throw InputError(cli.prediction + ": no traversability/<stem>.png matches a label of " + labels_dir.string());
 
+            // Every frame of a dataset has the same BEV size: the first label gives it (the readers check the rest).
+            const std::string first_label = (labels_dir / (stems.front() + ".png")).string();
+            const cv::Mat probe = cv::imread(first_label, cv::IMREAD_UNCHANGED);
+            if (probe.empty())
+                throw InputError(first_label + ": cannot be read as an image");
+            const int cells = probe.rows;
+
             eval::ScoreHistogram labelled;
             ProgressBar bar("calibration frames", stems.size());
             for (const std::string &stem : stems)
             {
-                const std::string label_path = (labels_dir / (stem + ".png")).string();
-                const cv::Mat probe = cv::imread(label_path, cv::IMREAD_UNCHANGED);
-                if (probe.empty())
-                    throw InputError(label_path + ": cannot be read as an image");
-                labelled.addFrame(eval::readGroundTruthPng(label_path, probe.rows),
-                                  eval::readPredictionCodes((prediction_dir / (stem + ".png")).string(), probe.rows));
+                labelled.addFrame(eval::readGroundTruthPng((labels_dir / (stem + ".png")).string(), cells),
+                                  eval::readPredictionCodes((prediction_dir / (stem + ".png")).string(), cells));
                 bar.advance();
             }
             bar.finish();

@@ -61,10 +61,8 @@ namespace trav::eval
         for (int code = 0; code <= 254; ++code)
         {
             while (block + 1 < blocks.size() && code > blocks[block].last_code)
-                ++block;
-            const bool past_block = code > blocks[block].last_code;  // only after the last block
-            const Block &owner = past_block ? blocks.back() : blocks[block];
-            result.probability[static_cast<std::size_t>(code)] = static_cast<float>(owner.value());
+                ++block;  // stops at the last block, which also owns the codes above it
+            result.probability[static_cast<std::size_t>(code)] = static_cast<float>(blocks[block].value());
         }
         return result;
     }
