@@ -32,10 +32,12 @@ if(TARGET trav_dataset)
 endif()
 if(TARGET trav_online)
   # trav train, trav run: the network (TRAV_BUILD_LEARNING, LibTorch) and the live cost layer.
-  target_sources(trav_app PRIVATE app/LiveRun.cpp)
-  target_link_libraries(trav_app PUBLIC trav_online trav_learning trav_eval)
+  target_sources(trav_app PRIVATE app/LiveRun.cpp app/ClosedLoopDrive.cpp app/OfflinePrediction.cpp
+    app/Reproduction.cpp)
+  target_link_libraries(trav_app PUBLIC trav_online trav_learning trav_eval PRIVATE ${TRAV_YAML_TARGET})
   target_compile_definitions(trav_app PUBLIC TRAV_HAVE_LEARNING)
-  target_sources(trav PRIVATE trav/TrainCommand.cpp trav/RunCommand.cpp)
+  target_sources(trav PRIVATE trav/TrainCommand.cpp trav/RunCommand.cpp trav/DriveCommand.cpp
+    trav/PredictCommand.cpp trav/ReproduceCommand.cpp)
 endif()
 install(TARGETS trav RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 

@@ -30,16 +30,6 @@ namespace trav::app
     namespace
     {
         namespace fs = std::filesystem;
-        constexpr int kTile = 300;  ///< [px] preview tile edge
-
-        double percentile(std::vector<double> values, double fraction)
-        {
-            if (values.empty())
-                return 0.0;
-            std::sort(values.begin(), values.end());
-            const std::size_t index = static_cast<std::size_t>(std::ceil(fraction * values.size())) - 1;
-            return values[std::min(index, values.size() - 1)];
-        }
 
         void prepareOutput(const std::string &out)
         {
@@ -85,27 +75,6 @@ namespace trav::app
             return colour;
         }
 
-        cv::Mat colourTruth(const cv::Mat &truth)
-        {
-            cv::Mat colour(truth.size(), CV_8UC3, cv::Scalar(128, 128, 128));
-            colour.setTo(cv::Scalar(60, 180, 60), truth == 255);
-            colour.setTo(cv::Scalar(50, 50, 220), truth == 0);
-            return colour;
-        }
-
-        cv::Mat tile(const cv::Mat &image, const std::string &caption)
-        {
-            cv::Mat resized;
-            if (image.empty())
-                resized = cv::Mat(kTile, kTile, CV_8UC3, cv::Scalar(40, 40, 40));
-            else
-                cv::resize(image, resized, cv::Size(kTile, kTile), 0, 0, cv::INTER_NEAREST);
-            cv::putText(resized, caption, {6, 18}, cv::FONT_HERSHEY_SIMPLEX, 0.45, cv::Scalar(0, 0, 0), 3, cv::LINE_AA);
-            cv::putText(resized, caption, {6, 18}, cv::FONT_HERSHEY_SIMPLEX, 0.45, cv::Scalar(255, 255, 255), 1,
-                        cv::LINE_AA);
-            return resized;
-        }
-
         std::vector<std::size_t> evenlySpaced(std::size_t count, std::size_t rows)
         {
             rows = std::max<std::size_t>(1, std::min(rows, count));
@@ -113,32 +82,6 @@ namespace trav::app
             for (std::size_t i = 0; i < rows && count > 0; ++i)
                 chosen.push_back(rows == 1 ? count / 2 : i * (count - 1) / (rows - 1));
             return chosen;
-        }
-
-        curves::Pose2D planarPose(const Eigen::Isometry3d &T)
-        {
-            const Eigen::Vector3d forward = T.linear().col(0);
-            return {T.translation().x(), T.translation().y(), std::atan2(forward.y(), forward.x())};
-        }
-
-        online::PrototypeBank initialBank(const LiveRunOptions &options, int dimension)
-        {
-            online::PrototypeBankOptions bank_options = options.layer.prototypes;
-            bank_options.mode = options.mode;
-            std::string path = options.bank;
-            if (path.empty() && options.mode == online::PrototypeMode::Fixed)
-            {
-                path = (fs::path(options.model) / "prototypes.json").string();
-                if (!fs::exists(path))
-                    throw InputError(path + ": fixed prototypes need the training set's bank (written by trav train) "
-                                            "or --bank FILE");
-            }
-            online::PrototypeBank bank = path.empty() ? online::PrototypeBank(dimension, bank_options)
-                                                      : online::PrototypeBank::load(path, bank_options);
-            if (bank.dimension() != dimension)
-                throw InputError(path + ": prototypes of dimension " + std::to_string(bank.dimension()) +
-                                 ", the model's features have " + std::to_string(dimension));
-            return bank;
         }
 
         /// The process's resident set size [MiB] from /proc/self/statm (Linux); NaN where unavailable.
@@ -151,6 +94,42 @@ namespace trav::app
             return resident_pages * static_cast<double>(::sysconf(_SC_PAGESIZE)) / (1024.0 * 1024.0);
         }
     }  // namespace
+
+    double percentile(std::vector<double> values, double fraction)
+    {
+        if (values.empty())
+            return 0.0;
+        std::sort(values.begin(), values.end());
+        const std::size_t index = static_cast<std::size_t>(std::ceil(fraction * values.size())) - 1;
+        return values[std::min(index, values.size() - 1)];
+    }
+
+    curves::Pose2D planarPose(const Eigen::Isometry3d &T)
+    {
+        const Eigen::Vector3d forward = T.linear().col(0);
+        return {T.translation().x(), T.translation().y(), std::atan2(forward.y(), forward.x())};
+    }
+
+    online::PrototypeBank initialPrototypeBank(const std::string &model, const std::string &bank_path,
+                                               online::PrototypeMode mode, online::PrototypeBankOptions bank_options,
+                                               int dimension)
+    {
+        bank_options.mode = mode;
+        std::string path = bank_path;
+        if (path.empty() && mode == online::PrototypeMode::Fixed)
+        {
+            path = (fs::path(model) / "prototypes.json").string();
+            if (!fs::exists(path))
+                throw InputError(path + ": fixed prototypes need the training set's bank (written by trav train) "
+                                        "or --bank FILE");
+        }
+        online::PrototypeBank bank = path.empty() ? online::PrototypeBank(dimension, bank_options)
+                                                  : online::PrototypeBank::load(path, bank_options);
+        if (bank.dimension() != dimension)
+            throw InputError(path + ": prototypes of dimension " + std::to_string(bank.dimension()) +
+                             ", the model's features have " + std::to_string(dimension));
+        return bank;
+    }
 
     plugin::PlanningOptions LiveRunOptions::defaultLivePlanning()
     {
@@ -192,7 +171,8 @@ namespace trav::app
         layer_options.bev.resolution = model.config().resolution;
         if (!options.calibration.empty())
             layer_options.calibration = eval::loadCalibration(options.calibration);
-        online::PrototypeBank bank = initialBank(options, model.config().feature_dim);
+        online::PrototypeBank bank = initialPrototypeBank(options.model, options.bank, options.mode,
+                                                          options.layer.prototypes, model.config().feature_dim);
         prepareOutput(options.out);
 
         plugin::CostLayer layer;
@@ -262,19 +242,19 @@ namespace trav::app
 
             if (std::find(preview.begin(), preview.end(), index) != preview.end())
             {
-                std::vector<cv::Mat> tiles{tile(result.bev_rgb, "BEV " + frame.stem),
-                                           tile(colourTraversability(result), "traversability")};
-                tiles.push_back(drive.spec().gt ? tile(colourTruth(drive.loadGroundTruth(frame)), "ground truth")
-                                                : tile(cv::Mat(), "no ground truth"));
+                std::vector<cv::Mat> tiles{captionedTile(result.bev_rgb, "BEV " + frame.stem),
+                                           captionedTile(colourTraversability(result), "traversability")};
+                tiles.push_back(drive.spec().gt ? captionedTile(colourGroundTruth(drive.loadGroundTruth(frame)), "ground truth")
+                                                : captionedTile(cv::Mat(), "no ground truth"));
                 if (result.published)
                 {
-                    MapCanvas canvas(*layer.latest()->map, kTile);
+                    MapCanvas canvas(*layer.latest()->map, 300);  // the preview tile edge [px]
                     if (!path.empty())
                         canvas.drawPath(path, cv::Scalar(255, 80, 0), 2);
-                    tiles.push_back(tile(canvas.image(), options.goal ? "odom map + plan" : "odom map"));
+                    tiles.push_back(captionedTile(canvas.image(), options.goal ? "odom map + plan" : "odom map"));
                 }
                 else
-                    tiles.push_back(tile(cv::Mat(), "no map (no pose)"));
+                    tiles.push_back(captionedTile(cv::Mat(), "no map (no pose)"));
                 cv::Mat row;
                 cv::hconcat(tiles, row);
                 preview_rows.push_back(row);

@@ -4,11 +4,13 @@
 /// vehicle would deliver it, with the prediction files of trav-drive/1, per-stage timings, and optional
 /// replanning with Hybrid-A* on every published map.
 
+#include "trav/curves/PlanarCurve.h"
 #include "trav/online/PrototypeBank.h"
 #include "trav/online/TraversabilityCostLayer.h"
 #include "trav/plugin/PlanningOptions.h"
 
 #include <Eigen/Core>
+#include <Eigen/Geometry>
 
 #include <cstddef>
 #include <functional>
@@ -70,6 +72,19 @@ namespace trav::app
         double rss_mib_at_end = 0.0;
         double rss_mib_peak = 0.0;
     };
+
+    /// \brief The nearest-rank percentile of `values` (`fraction` in (0, 1]; 0 for no values).
+    double percentile(std::vector<double> values, double fraction);
+
+    /// \brief The planar pose (x, y, heading of the vehicle's x axis) of a 3D pose.
+    curves::Pose2D planarPose(const Eigen::Isometry3d &T);
+
+    /// \brief The prototype bank a live run starts from: `bank_path` when given, else a fresh queue (Adaptive)
+    /// or `<model>/prototypes.json` (Fixed: the training set's). \throws InputError when the file is missing
+    /// or its dimension is not the model's `dimension`.
+    online::PrototypeBank initialPrototypeBank(const std::string &model, const std::string &bank_path,
+                                               online::PrototypeMode mode, online::PrototypeBankOptions bank_options,
+                                               int dimension);
 
     using FrameDone = std::function<void(std::size_t done, std::size_t total, const online::CostLayerFrame &frame)>;
 

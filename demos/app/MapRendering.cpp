@@ -110,4 +110,40 @@ namespace trav::app
                 throw InputError("cannot write the PNG image '" + path + "'");
         });
     }
+
+    cv::Mat colourGroundTruth(const cv::Mat &truth)
+    {
+        cv::Mat colour(truth.size(), CV_8UC3, cv::Scalar(128, 128, 128));
+        colour.setTo(cv::Scalar(60, 180, 60), truth == 255);
+        colour.setTo(cv::Scalar(50, 50, 220), truth == 0);
+        return colour;
+    }
+
+    cv::Mat colourPrediction(const cv::Mat &codes)
+    {
+        cv::Mat colour(codes.size(), CV_8UC3, cv::Scalar(0, 0, 0));
+        for (int row = 0; row < codes.rows; ++row)
+            for (int col = 0; col < codes.cols; ++col)
+            {
+                const int code = codes.at<std::uint8_t>(row, col);
+                if (code == 255)
+                    continue;
+                const cv::Scalar c = traversabilityColour(code / 254.0);
+                colour.at<cv::Vec3b>(row, col) = cv::Vec3b(static_cast<std::uint8_t>(c[0]), static_cast<std::uint8_t>(c[1]),
+                                                           static_cast<std::uint8_t>(c[2]));
+            }
+        return colour;
+    }
+
+    cv::Mat captionedTile(const cv::Mat &image, const std::string &caption, int edge)
+    {
+        cv::Mat resized;
+        if (image.empty())
+            resized = cv::Mat(edge, edge, CV_8UC3, cv::Scalar(40, 40, 40));
+        else
+            cv::resize(image, resized, cv::Size(edge, edge), 0, 0, cv::INTER_NEAREST);
+        cv::putText(resized, caption, {6, 18}, cv::FONT_HERSHEY_SIMPLEX, 0.45, cv::Scalar(0, 0, 0), 3, cv::LINE_AA);
+        cv::putText(resized, caption, {6, 18}, cv::FONT_HERSHEY_SIMPLEX, 0.45, cv::Scalar(255, 255, 255), 1, cv::LINE_AA);
+        return resized;
+    }
 }  // namespace trav::app

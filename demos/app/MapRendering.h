@@ -50,4 +50,13 @@ namespace trav::app
 
     /// \brief Colour (BGR) of a traversability probability in [0, 1].
     cv::Scalar traversabilityColour(double probability);
+
+    /// \brief A ground-truth BEV (255 traversable, 0 not, 128 unknown) in colours: green, red, grey.
+    cv::Mat colourGroundTruth(const cv::Mat &truth);
+    /// \brief A prediction image (traversability/<stem>.png: 0..254 = round(254 T), 255 unobserved) in the
+    /// traversabilityColour() scale, unobserved black.
+    cv::Mat colourPrediction(const cv::Mat &codes);
+    /// \brief `image` scaled to an `edge` x `edge` [px] tile (nearest neighbour; dark grey when empty) with a
+    /// caption in its top-left corner, for montages.
+    cv::Mat captionedTile(const cv::Mat &image, const std::string &caption, int edge = 300);
 }  // namespace trav::app

@@ -23,5 +23,8 @@ namespace trav::app
 #ifdef TRAV_HAVE_LEARNING
     void addTrainCommand(CLI::App &app, CommandRunner &run);
     void addRunCommand(CLI::App &app, CommandRunner &run);
+    void addPredictCommand(CLI::App &app, CommandRunner &run);
+    void addReproduceCommand(CLI::App &app, CommandRunner &run);
+    void addDriveCommand(CLI::App &app, CommandRunner &run);
 #endif
 }  // namespace trav::app

@@ -71,6 +71,8 @@ namespace trav::app
         command->add_option("--device", cli->options.device, "cpu, cuda or cuda:N")->capture_default_str();
         command->add_option("--threads", cli->options.threads, "LibTorch CPU threads (0: its default)")
             ->capture_default_str();
+        command->add_flag("!--no-obstacle-override", cli->options.layer.obstacle_override,
+                          "do not let the frame's sure LiDAR obstacles override T (the network and prototypes alone)");
         command->add_flag("!--sequential-obstacles", cli->options.layer.concurrent_obstacles,
                           "run the obstacle detector after the network on one thread (default: beside it)");
         command->add_option("--plan", cli->plan, "replan with Hybrid-A* to this odom goal x,y [m] every frame");

@@ -17,6 +17,7 @@ namespace trav::app
             std::string scenario = sim::toString(sim::SimulationOptions{}.scenario);
             unsigned seed = sim::SimulationOptions{}.seed;
             int frames = sim::SimulationOptions{}.frames;
+            double lidar_rate_hz = sim::SimulationOptions{}.lidar_rate_hz;
             std::string out;
             bool odometry_drift = false;
         };
@@ -35,6 +36,7 @@ namespace trav::app
             options.scenario = sim::parseScenario(cli.scenario);
             options.seed = cli.seed;
             options.frames = cli.frames;
+            options.lidar_rate_hz = cli.lidar_rate_hz;
             options.odometry_drift = cli.odometry_drift;
             throwIfInvalid(options, "trav simulate");
             ProgressBar progress("simulate " + cli.scenario, static_cast<std::size_t>(cli.frames));
@@ -54,8 +56,8 @@ namespace trav::app
             "simulate", "simulate an off-road drive (LiDAR, camera, poses, ground truth) in the trav-drive/1 format");
         command->add_option("--scenario", cli->scenario, "one of: " + scenarioNames())->capture_default_str();
         command->add_option("--seed", cli->seed, "world, route and sensor noise seed")->capture_default_str();
-        command->add_option("--frames", cli->frames, "LiDAR sweeps at 10 Hz (one camera image each)")
-            ->capture_default_str();
+        command->add_option("--frames", cli->frames, "LiDAR sweeps (one camera image each)")->capture_default_str();
+        command->add_option("--lidar-rate", cli->lidar_rate_hz, "LiDAR sweeps per second [Hz]")->capture_default_str();
         command->add_option("--out", cli->out, "drive folder to create (must not exist or be empty)")->required();
         command->add_flag("--odometry-drift", cli->odometry_drift,
                           "poses.csv drifts from the true poses (rendering and ground truth use the truth)");

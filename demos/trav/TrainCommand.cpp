@@ -26,9 +26,15 @@ namespace trav::app
             bool resume = false;
         };
 
-        std::string progressNote(const learning::TrainingProgress &p)
+        std::string progressNote(const learning::TrainingProgress &p, learning::TrainingMethod method)
         {
             char note[256];
+            if (method != learning::TrainingMethod::Trav)
+            {
+                std::snprintf(note, sizeof note, "epoch %d/%d  L %.4f (%s)  %.2f BEV/s  ETA %.0f s", p.epoch + 1,
+                              p.epochs, p.loss, learning::toString(method), p.bevs_per_second, p.eta_s);
+                return note;
+            }
             std::snprintf(note, sizeof note,
                           "epoch %d/%d  L %.4f = contrast %.4f + %.2f (cluster %.4f + unlabel %.4f)  %.2f BEV/s  ETA %.0f s",
                           p.epoch + 1, p.epochs, p.loss, p.l_contrast, p.lambda, p.l_cluster, p.l_unlabel,
@@ -45,7 +51,7 @@ namespace trav::app
             const learning::TrainingResult result = trainer.run(cli.resume, [&](const learning::TrainingProgress &p) {
                 if (!bar)  // the first report says how many steps this run has left
                     bar = std::make_unique<ProgressBar>("train", static_cast<std::size_t>(p.steps - p.step + 1));
-                bar->advance(1, progressNote(p));
+                bar->advance(1, progressNote(p, config.method));
             });
             if (bar)
                 bar->finish();
@@ -56,10 +62,15 @@ namespace trav::app
             }
             std::cout << result.message << ", " << result.bevs_per_second << " BEVs/s; model in " << result.model_dir
                       << "\n";
-            // The training set's prototypes, for `trav run --prototypes fixed` (the paper's ablation).
+            if (config.method == learning::TrainingMethod::SchmidAutoencoder)
+                return kExitSuccess;  // scored by its reconstruction error, no prototypes
+            // The training set's prototypes, for `trav run --prototypes fixed` (the paper's ablation) and
+            // `trav predict`; V-STRONG scores by the similarity to the mean trajectory feature: one prototype.
             online::TrainingPrototypeOptions prototypes;
             prototypes.train_fraction = config.train_fraction;
             prototypes.seed = config.seed;
+            if (config.method == learning::TrainingMethod::JungMaskContrast)
+                prototypes.prototypes = 1;
             const online::PrototypeBank bank = online::trainingPrototypes(result.model_dir, cli.data, prototypes);
             bank.save(result.model_dir + "/prototypes.json");
             std::cout << "training-set prototypes: " << bank.size() << " in " << result.model_dir

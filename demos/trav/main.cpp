@@ -25,6 +25,9 @@ int main(int argc, char **argv)
 #ifdef TRAV_HAVE_LEARNING
     trav::app::addTrainCommand(app, run);
     trav::app::addRunCommand(app, run);
+    trav::app::addPredictCommand(app, run);
+    trav::app::addReproduceCommand(app, run);
+    trav::app::addDriveCommand(app, run);
 #endif
     try
     {

@@ -1,6 +1,7 @@
 # trav::learning — section III-C of the method paper: the ResNet encoder-decoder that maps a BEV to
 # L2-normalised per-pixel features, the three losses (eq. 5-11), hierarchical K-means prototypes, the BEV
-# dataset reader, the trainer and the saved model. Depends on LibTorch, OpenCV (core, imgproc, imgcodecs),
+# dataset reader, the trainer and the saved model, and the two baselines of Table I (autoencoder, V-STRONG with
+# SLIC region masks). Depends on LibTorch, OpenCV (core, imgproc, imgcodecs, ximgproc: SLIC),
 # yaml-cpp (private: config and model files) and trav/core/Error.h (header only) — nothing else of trav,
 # so that it builds on its own against any LibTorch (Debian's 1.13 CPU, a 2.x CUDA one on a GPU machine):
 #   cmake -S src/learning -B build-learning-alone && cmake --build build-learning-alone
@@ -20,7 +21,7 @@ endif()
 if(NOT TARGET torch)
   find_package(Torch REQUIRED)
 endif()
-find_package(OpenCV REQUIRED COMPONENTS core imgproc imgcodecs)
+find_package(OpenCV REQUIRED COMPONENTS core imgproc imgcodecs ximgproc)
 find_package(yaml-cpp REQUIRED)
 if(TARGET yaml-cpp::yaml-cpp)
   set(TRAV_LEARNING_YAML_TARGET yaml-cpp::yaml-cpp)
@@ -39,6 +40,10 @@ add_library(trav_learning
   Trainer.cpp
   ModelFiles.cpp
   LossCurve.cpp
+  TrainingSteps.cpp
+  AutoencoderTraining.cpp
+  ReconstructionNet.cpp
+  RegionMasks.cpp
 )
 add_library(trav::learning ALIAS trav_learning)
 set_target_properties(trav_learning PROPERTIES EXPORT_NAME learning OUTPUT_NAME trav_learning)
@@ -51,7 +56,7 @@ target_include_directories(trav_learning PUBLIC
 # travel with the target.
 target_link_libraries(trav_learning
   PUBLIC ${TORCH_LIBRARIES}
-  PRIVATE opencv_core opencv_imgproc opencv_imgcodecs ${TRAV_LEARNING_YAML_TARGET})
+  PRIVATE opencv_core opencv_imgproc opencv_imgcodecs opencv_ximgproc ${TRAV_LEARNING_YAML_TARGET})
 if(TARGET trav_warnings)
   target_link_libraries(trav_learning PRIVATE $<BUILD_INTERFACE:trav_warnings>)
 else()

@@ -5,6 +5,7 @@
 
 #include "AtomicWrite.h"
 #include "FileHash.h"
+#include "WeightsFile.h"
 
 #include "trav/core/Error.h"
 
@@ -74,19 +75,14 @@ namespace trav::learning
         return device;
     }
 
-    void saveModel(TraversabilityNet &net, const std::string &dir)
+    void writeWeightsFile(torch::nn::Module &module, const std::string &weights)
     {
-        std::error_code error;
-        fs::create_directories(dir, error);
-        if (error)
-            throw InputError(dir + ": cannot create the model folder (" + error.message() + ")");
-        const std::string weights = (fs::path(dir) / kModelWeightsFile).string();
         writeAtomically(weights, [&](const std::string &temp) {
             torch::serialize::OutputArchive archive;
             at::NoGradGuard no_grad;
-            for (const auto &p : net->named_parameters())
+            for (const auto &p : module.named_parameters())
                 archive.write(p.key(), p.value().detach().to(at::kCPU));
-            for (const auto &b : net->named_buffers())
+            for (const auto &b : module.named_buffers())
                 archive.write(b.key(), b.value().detach().to(at::kCPU), /*is_buffer=*/true);
             try
             {
@@ -97,6 +93,63 @@ namespace trav::learning
                 throw InputError(weights + ": cannot write (" + e.what_without_backtrace() + ")");
             }
         });
+    }
+
+    void checkWeightsFile(const std::string &weights, unsigned long long bytes, const std::string &fnv1a64)
+    {
+        if (!fs::is_regular_file(weights))
+            throw InputError(weights + ": missing");
+        if (fs::file_size(weights) != bytes)
+            throw InputError(weights + ": truncated or corrupted (" + std::to_string(fs::file_size(weights)) +
+                             " bytes, the model file says " + std::to_string(bytes) + ")");
+        if (fnv1a64File(weights) != fnv1a64)
+            throw InputError(weights + ": corrupted (its hash differs from the model file's)");
+    }
+
+    void readWeightsFile(torch::nn::Module &module, const std::string &weights)
+    {
+        torch::serialize::InputArchive archive;
+        try
+        {
+            archive.load_from(weights, c10::Device(c10::kCPU));
+        }
+        catch (const c10::Error &e)
+        {
+            throw InputError(weights + ": unreadable (" + e.what_without_backtrace() + ")");
+        }
+        at::NoGradGuard no_grad;
+        const auto copyInto = [&](const std::string &name, at::Tensor &target, bool is_buffer) {
+            at::Tensor stored;
+            bool found = false;
+            try
+            {
+                found = archive.try_read(name, stored, is_buffer);
+            }
+            catch (const c10::Error &e)
+            {
+                throw InputError(weights + ": unreadable tensor '" + name + "' (" + e.what_without_backtrace() + ")");
+            }
+            if (!found)
+                throw InputError(weights + ": has no tensor '" + name + "' (weights of another network than the model file's)");
+            if (!stored.sizes().equals(target.sizes()))
+                throw InputError(weights + ": tensor '" + name + "' is " + sizesText(stored) +
+                                 ", the network of the model file needs " + sizesText(target));
+            target.copy_(stored);
+        };
+        for (auto &p : module.named_parameters())
+            copyInto(p.key(), p.value(), false);
+        for (auto &b : module.named_buffers())
+            copyInto(b.key(), b.value(), true);
+    }
+
+    void saveModel(TraversabilityNet &net, const std::string &dir)
+    {
+        std::error_code error;
+        fs::create_directories(dir, error);
+        if (error)
+            throw InputError(dir + ": cannot create the model folder (" + error.message() + ")");
+        const std::string weights = (fs::path(dir) / kModelWeightsFile).string();
+        writeWeightsFile(*net, weights);
         const NetworkConfig &c = net->config();
         YAML::Emitter yaml;
         yaml.SetDoublePrecision(15);  // 0.2 stays 0.2 and reads back to the same double
@@ -156,48 +209,10 @@ namespace trav::learning
         const std::string yaml_file = (fs::path(dir) / kModelConfigFile).string();
         const YAML::Node root = YAML::LoadFile(yaml_file);
         const std::string weights = (fs::path(dir) / kModelWeightsFile).string();
-        if (!fs::is_regular_file(weights))
-            throw InputError(weights + ": missing");
-        const auto bytes = field<unsigned long long>(root, "weights_bytes", yaml_file);
-        if (fs::file_size(weights) != bytes)
-            throw InputError(weights + ": truncated or corrupted (" + std::to_string(fs::file_size(weights)) +
-                             " bytes, model.yaml says " + std::to_string(bytes) + ")");
-        if (fnv1a64File(weights) != field<std::string>(root, "weights_fnv1a64", yaml_file))
-            throw InputError(weights + ": corrupted (its hash differs from model.yaml's)");
-
+        checkWeightsFile(weights, field<unsigned long long>(root, "weights_bytes", yaml_file),
+                         field<std::string>(root, "weights_fnv1a64", yaml_file));
         TraversabilityNet net(config);
-        torch::serialize::InputArchive archive;
-        try
-        {
-            archive.load_from(weights, c10::Device(c10::kCPU));
-        }
-        catch (const c10::Error &e)
-        {
-            throw InputError(weights + ": unreadable (" + e.what_without_backtrace() + ")");
-        }
-        at::NoGradGuard no_grad;
-        const auto copyInto = [&](const std::string &name, at::Tensor &target, bool is_buffer) {
-            at::Tensor stored;
-            bool found = false;
-            try
-            {
-                found = archive.try_read(name, stored, is_buffer);
-            }
-            catch (const c10::Error &e)
-            {
-                throw InputError(weights + ": unreadable tensor '" + name + "' (" + e.what_without_backtrace() + ")");
-            }
-            if (!found)
-                throw InputError(weights + ": has no tensor '" + name + "' (weights of another network than model.yaml's)");
-            if (!stored.sizes().equals(target.sizes()))
-                throw InputError(weights + ": tensor '" + name + "' is " + sizesText(stored) + ", the network of model.yaml needs " +
-                                 sizesText(target));
-            target.copy_(stored);
-        };
-        for (auto &p : net->named_parameters())
-            copyInto(p.key(), p.value(), false);
-        for (auto &b : net->named_buffers())
-            copyInto(b.key(), b.value(), true);
+        readWeightsFile(*net, weights);
         net->to(device);
         net->eval();
         return net;

@@ -10,6 +10,9 @@
 
 #include "AtomicWrite.h"
 #include "LossCurve.h"
+#include "TrainingSteps.h"
+
+#include "trav/learning/RegionMasks.h"
 
 #include "trav/core/Error.h"
 
@@ -77,64 +80,6 @@ namespace trav::learning
             return log;
         }
 
-        /// Flips / turns (image and label together) and colour jitter (RGB only, coloured cells only).
-        void augment(BevSample &sample, const AugmentationConfig &a, std::mt19937_64 &rng)
-        {
-            std::uniform_real_distribution<double> unit(0.0, 1.0);
-            if (a.flips && unit(rng) < 0.5)
-            {
-                sample.input = at::flip(sample.input, {2});
-                sample.label = at::flip(sample.label, {1});
-            }
-            if (a.flips && unit(rng) < 0.5)
-            {
-                sample.input = at::flip(sample.input, {1});
-                sample.label = at::flip(sample.label, {0});
-            }
-            if (a.rotations)
-            {
-                const bool square = sample.input.size(1) == sample.input.size(2);
-                const int turns = square ? static_cast<int>(rng() % 4) : 2 * static_cast<int>(rng() % 2);
-                if (turns != 0)
-                {
-                    sample.input = at::rot90(sample.input, turns, {1, 2});
-                    sample.label = at::rot90(sample.label, turns, {0, 1});
-                }
-            }
-            if (a.brightness > 0.0 || a.contrast > 0.0)
-            {
-                const double brightness = 1.0 + a.brightness * (2.0 * unit(rng) - 1.0);
-                const double contrast = 1.0 + a.contrast * (2.0 * unit(rng) - 1.0);
-                at::Tensor rgb = sample.input.slice(0, 0, 3);
-                const at::Tensor coloured = rgb.sum(0, true).gt(0).to(rgb.scalar_type());
-                const double count = std::max(1.0, coloured.sum().item<double>() * 3.0);
-                const double mean = (rgb * coloured).sum().item<double>() / count;
-                at::Tensor jittered = ((rgb - mean) * contrast + mean) * brightness;
-                sample.input = sample.input.clone();
-                sample.input.slice(0, 0, 3).copy_(jittered.clamp(0.0, 1.0) * coloured);
-            }
-            sample.input = sample.input.contiguous();
-            sample.label = sample.label.contiguous();
-        }
-
-        /// Up to `most` rows of `features` [P, D] where `mask` [P] holds, drawn without replacement.
-        at::Tensor samplePixels(const at::Tensor &features, const at::Tensor &mask, int most, at::Generator &generator)
-        {
-            const at::Tensor ids = mask.nonzero().squeeze(1);
-            const int64_t n = ids.size(0);
-            if (n <= most)
-                return features.index_select(0, ids.to(features.device()));
-            const at::Tensor pick = at::randperm(n, generator, at::TensorOptions().dtype(at::kLong)).slice(0, 0, most);
-            return features.index_select(0, ids.index_select(0, pick).to(features.device()));
-        }
-
-        double setLearningRate(torch::optim::Adam &optimizer, double lr)
-        {
-            for (auto &group : optimizer.param_groups())
-                static_cast<torch::optim::AdamOptions &>(group.options()).lr(lr);
-            return lr;
-        }
-
         bool sameNetwork(const NetworkConfig &a, const NetworkConfig &b)
         {
             return a.backbone == b.backbone && a.channels == b.channels && a.feature_dim == b.feature_dim &&
@@ -172,6 +117,12 @@ namespace trav::learning
         if (config_.threads > 0)
             at::set_num_threads(config_.threads);
         const BevDataset dataset(data_dirs_, config_.network);
+        if (config_.method == TrainingMethod::SchmidAutoencoder)
+            return trainAutoencoder(config_, dataset, train_frames_, out_dir_, device, resume, progress);
+        RegionMaskOptions regions;  // V-STRONG's masks (TrainingMethod::JungMaskContrast)
+        regions.region_size = std::max(2, static_cast<int>(std::lround(config_.baseline.region_size / config_.network.resolution)));
+        regions.ruler = config_.baseline.region_ruler;
+        regions.iterations = config_.baseline.region_iterations;
         const fs::path out(out_dir_);
         const fs::path checkpoint = out / kCheckpointDir;
         std::error_code error;
@@ -266,6 +217,8 @@ namespace trav::learning
                 {
                     BevSample sample = dataset.load(order[i]);
                     augment(sample, config_.augmentation, rng);
+                    if (config_.method == TrainingMethod::JungMaskContrast)
+                        sample.label = regionLabels(sample.input.slice(0, 0, 3), sample.label, regions);
                     inputs.push_back(sample.input);
                     labels.push_back(sample.label);
                 }

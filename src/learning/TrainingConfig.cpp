@@ -102,6 +102,42 @@ namespace trav::learning
         return "";
     }
 
+    const char *toString(TrainingMethod method)
+    {
+        switch (method)
+        {
+        case TrainingMethod::Trav:
+            return "trav";
+        case TrainingMethod::SchmidAutoencoder:
+            return "schmid-autoencoder";
+        case TrainingMethod::JungMaskContrast:
+            return "jung-mask-contrast";
+        }
+        return "trav";
+    }
+
+    TrainingMethod parseTrainingMethod(const std::string &text, const std::string &what)
+    {
+        for (TrainingMethod method :
+             {TrainingMethod::Trav, TrainingMethod::SchmidAutoencoder, TrainingMethod::JungMaskContrast})
+            if (text == toString(method))
+                return method;
+        throw InputError(what + ": unknown method '" + text + "' (one of: trav, schmid-autoencoder, jung-mask-contrast)");
+    }
+
+    std::string BaselineConfig::validate() const
+    {
+        if (!in(region_size, 1e-3, 1e3))
+            return problem("baseline.region_size", "in [0.001, 1000] m", region_size);
+        if (!in(region_ruler, 1e-3, 1e4))
+            return problem("baseline.region_ruler", "in [0.001, 10000]", region_ruler);
+        if (region_iterations < 1 || region_iterations > 1000)
+            return problem("baseline.region_iterations", "in [1, 1000]", region_iterations);
+        if (error_samples_per_frame < 1 || error_samples_per_frame > 1000000)
+            return problem("baseline.error_samples_per_frame", "in [1, 1e6]", error_samples_per_frame);
+        return "";
+    }
+
     std::string AugmentationConfig::validate() const
     {
         if (!in(brightness, 0.0, 0.999))
@@ -119,6 +155,11 @@ namespace trav::learning
             return p;
         if (std::string p = augmentation.validate(); !p.empty())
             return p;
+        if (std::string p = baseline.validate(); !p.empty())
+            return p;
+        if (method == TrainingMethod::JungMaskContrast && (loss.use_cluster || loss.use_unlabel || !loss.use_contrast))
+            return "loss.use_contrast / use_cluster / use_unlabel: method jung-mask-contrast trains L_contrast only "
+                   "(set use_contrast: true, use_cluster: false, use_unlabel: false)";
         if (epochs < 1 || epochs > 100000)
             return problem("training.epochs", "in [1, 100000]", epochs);
         if (batch_size < 1 || batch_size > 4096)
@@ -160,8 +201,10 @@ namespace trav::learning
         for (const auto &entry : root)
         {
             const auto key = entry.first.as<std::string>();
-            if (key != "network" && key != "loss" && key != "augmentation" && key != "training")
-                throw InputError(path + ": unknown section '" + key + "' (sections: network, loss, augmentation, training)");
+            if (key != "network" && key != "loss" && key != "augmentation" && key != "baseline" &&
+                key != "training")
+                throw InputError(path + ": unknown section '" + key +
+                                 "' (sections: network, loss, augmentation, baseline, training)");
         }
         TrainingConfig c;
         {
@@ -204,7 +247,18 @@ namespace trav::learning
             s.rejectUnknown();
         }
         {
+            Section s(root["baseline"], "baseline", path);
+            s.read("region_size", c.baseline.region_size);
+            s.read("region_ruler", c.baseline.region_ruler);
+            s.read("region_iterations", c.baseline.region_iterations);
+            s.read("error_samples_per_frame", c.baseline.error_samples_per_frame);
+            s.rejectUnknown();
+        }
+        {
             Section s(root["training"], "training", path);
+            std::string method = toString(c.method);
+            s.read("method", method);
+            c.method = parseTrainingMethod(method, path + ": training.method");
             s.read("epochs", c.epochs);
             s.read("batch_size", c.batch_size);
             s.read("learning_rate", c.learning_rate);
@@ -256,7 +310,14 @@ namespace trav::learning
         y << YAML::Key << "brightness" << YAML::Value << c.augmentation.brightness;
         y << YAML::Key << "contrast" << YAML::Value << c.augmentation.contrast;
         y << YAML::EndMap;
+        y << YAML::Key << "baseline" << YAML::Value << YAML::BeginMap;
+        y << YAML::Key << "region_size" << YAML::Value << c.baseline.region_size;
+        y << YAML::Key << "region_ruler" << YAML::Value << c.baseline.region_ruler;
+        y << YAML::Key << "region_iterations" << YAML::Value << c.baseline.region_iterations;
+        y << YAML::Key << "error_samples_per_frame" << YAML::Value << c.baseline.error_samples_per_frame;
+        y << YAML::EndMap;
         y << YAML::Key << "training" << YAML::Value << YAML::BeginMap;
+        y << YAML::Key << "method" << YAML::Value << toString(c.method);
         y << YAML::Key << "epochs" << YAML::Value << c.epochs;
         y << YAML::Key << "batch_size" << YAML::Value << c.batch_size;
         y << YAML::Key << "learning_rate" << YAML::Value << c.learning_rate;

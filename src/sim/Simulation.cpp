@@ -45,20 +45,6 @@ namespace trav::sim
             return stamps;
         }
 
-        drive::DriveSpec driveSpec(const SimulationOptions &options)
-        {
-            drive::DriveSpec spec;
-            spec.name = options.name.empty()
-                            ? std::string("sim-") + toString(options.scenario) + "-" + std::to_string(options.seed)
-                            : options.name;
-            spec.vehicle = options.vehicle.driveGeometry();
-            spec.lidar.T_vehicle_lidar = options.lidar.T_vehicle_lidar;
-            spec.cameras.push_back(cameraModel(options.camera, options.lidar));
-            spec.gt = drive::GroundTruthSpec{};
-            spec.world_gt = kWorldGroundTruth;
-            return spec;
-        }
-
         drive::PoseTrack trueTrack(const std::vector<VehicleState> &truth)
         {
             std::vector<double> stamps;
@@ -113,6 +99,20 @@ namespace trav::sim
         }
     }  // namespace
 
+    drive::DriveSpec simulatedRig(const SimulationOptions &options)
+    {
+        drive::DriveSpec spec;
+        spec.name = options.name.empty()
+                        ? std::string("sim-") + toString(options.scenario) + "-" + std::to_string(options.seed)
+                        : options.name;
+        spec.vehicle = options.vehicle.driveGeometry();
+        spec.lidar.T_vehicle_lidar = options.lidar.T_vehicle_lidar;
+        spec.cameras.push_back(cameraModel(options.camera, options.lidar));
+        spec.gt = drive::GroundTruthSpec{};
+        spec.world_gt = kWorldGroundTruth;
+        return spec;
+    }
+
     std::string SimulationOptions::validate() const
     {
         const int scenario_index = static_cast<int>(scenario);
@@ -147,7 +147,7 @@ namespace trav::sim
         const std::vector<VehicleState> truth =
             driveRoute(world, options.vehicle, seconds(stamps.back()), options.seed, options.pose_rate_hz);
         const drive::PoseTrack track = trueTrack(truth);
-        drive::DriveWriter writer(out_folder, driveSpec(options));
+        drive::DriveWriter writer(out_folder, simulatedRig(options));
         writeWorldGroundTruth(world, (fs::path(out_folder) / kWorldGroundTruth).string());
         for (int i = 0; i < options.frames; ++i)
         {

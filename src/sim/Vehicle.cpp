@@ -76,32 +76,10 @@ namespace trav::sim
             return std::atan2(std::sin(angle), std::cos(angle));
         }
 
-        /// The vehicle frame on the terrain: origin between the rear wheels' ground points, x towards the
-        /// front axle's, z normal to both axles.
         Eigen::Isometry3d poseOnTerrain(const World &world, const drive::VehicleGeometry &geometry,
                                         const PlanarState &state)
         {
-            const Eigen::Vector2d forward(std::cos(state.yaw), std::sin(state.yaw));
-            const Eigen::Vector2d left(-forward.y(), forward.x());
-            const auto ground = [&world](const Eigen::Vector2d &p) {
-                return Eigen::Vector3d(p.x(), p.y(), world.heightAt(p.x(), p.y()));
-            };
-            const double half_track = geometry.track_width / 2.0;
-            const Eigen::Vector2d front = state.rear_axle + geometry.wheelbase * forward;
-            const Eigen::Vector3d rear_left = ground(state.rear_axle + half_track * left);
-            const Eigen::Vector3d rear_right = ground(state.rear_axle - half_track * left);
-            const Eigen::Vector3d front_left = ground(front + half_track * left);
-            const Eigen::Vector3d front_right = ground(front - half_track * left);
-            const Eigen::Vector3d rear_mid = 0.5 * (rear_left + rear_right);
-            const Eigen::Vector3d x_axis = (0.5 * (front_left + front_right) - rear_mid).normalized();
-            const Eigen::Vector3d left_axis = 0.5 * ((rear_left + front_left) - (rear_right + front_right));
-            const Eigen::Vector3d z_axis = x_axis.cross(left_axis).normalized();
-            Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
-            T.linear().col(0) = x_axis;
-            T.linear().col(1) = z_axis.cross(x_axis);
-            T.linear().col(2) = z_axis;
-            T.translation() = rear_mid + geometry.base_to_ground * z_axis;
-            return T;
+            return vehiclePoseOnTerrain(world, geometry, state.rear_axle, state.yaw);
         }
 
         /// Pure pursuit and speed control, integrated over one step of `dt` [s].
@@ -162,8 +140,7 @@ namespace trav::sim
 
         PlanarState startState(const World &world, const VehicleOptions &options, unsigned seed)
         {
-            detail::Random random(detail::streamSeed(seed, 77));
-            const RoutePoint &start = world.route().at(random.uniform(0.0, world.route().length));
+            const RoutePoint &start = routeStart(world, seed);
             PlanarState state;
             state.rear_axle = start.xy;
             state.yaw = start.heading;
@@ -178,6 +155,38 @@ namespace trav::sim
             return "";
         }
     }  // namespace
+
+    Eigen::Isometry3d vehiclePoseOnTerrain(const World &world, const drive::VehicleGeometry &geometry,
+                                           const Eigen::Vector2d &rear_axle, double yaw)
+    {
+        const Eigen::Vector2d forward(std::cos(yaw), std::sin(yaw));
+        const Eigen::Vector2d left(-forward.y(), forward.x());
+        const auto ground = [&world](const Eigen::Vector2d &p) {
+            return Eigen::Vector3d(p.x(), p.y(), world.heightAt(p.x(), p.y()));
+        };
+        const double half_track = geometry.track_width / 2.0;
+        const Eigen::Vector2d front = rear_axle + geometry.wheelbase * forward;
+        const Eigen::Vector3d rear_left = ground(rear_axle + half_track * left);
+        const Eigen::Vector3d rear_right = ground(rear_axle - half_track * left);
+        const Eigen::Vector3d front_left = ground(front + half_track * left);
+        const Eigen::Vector3d front_right = ground(front - half_track * left);
+        const Eigen::Vector3d rear_mid = 0.5 * (rear_left + rear_right);
+        const Eigen::Vector3d x_axis = (0.5 * (front_left + front_right) - rear_mid).normalized();
+        const Eigen::Vector3d left_axis = 0.5 * ((rear_left + front_left) - (rear_right + front_right));
+        const Eigen::Vector3d z_axis = x_axis.cross(left_axis).normalized();
+        Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
+        T.linear().col(0) = x_axis;
+        T.linear().col(1) = z_axis.cross(x_axis);
+        T.linear().col(2) = z_axis;
+        T.translation() = rear_mid + geometry.base_to_ground * z_axis;
+        return T;
+    }
+
+    const RoutePoint &routeStart(const World &world, unsigned seed)
+    {
+        detail::Random random(detail::streamSeed(seed, 77));
+        return world.route().at(random.uniform(0.0, world.route().length));
+    }
 
     double VehicleOptions::minTurningRadius() const
     {

@@ -7,6 +7,9 @@ trav_add_test(trav_cli_tests
 target_compile_definitions(trav_cli_tests PRIVATE TRAV_CLI="$<TARGET_FILE:trav>"
   TRAV_EMBED_EXAMPLE="$<TARGET_FILE:trav_embed_example>")
 add_dependencies(trav_cli_tests trav trav_embed_example)
+if(TARGET trav_online)
+  target_sources(trav_cli_tests PRIVATE ClosedLoopDriveTest.cpp)  # trav drive's follower and collision check
+endif()
 if(TARGET trav_embed_live_example)
   target_compile_definitions(trav_cli_tests PRIVATE TRAV_EMBED_LIVE_EXAMPLE="$<TARGET_FILE:trav_embed_live_example>")
   add_dependencies(trav_cli_tests trav_embed_live_example)

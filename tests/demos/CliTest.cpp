@@ -342,3 +342,84 @@ namespace trav
     }
 }  // namespace trav
 #endif
+
+#if defined(TRAV_HAVE_PERCEPTION) && defined(TRAV_HAVE_LEARNING)
+namespace trav
+{
+    // The closed loop from the command line: a tiny model (simulate -> bev -> train), then trav drive to a
+    // goal 25 m ahead along the route of another world; the outputs, drive.json's fields; bad input.
+    TEST(CliDrive, DrivesAGeneratedWorldToAGoalAlongTheRoute)
+    {
+        const fs::path dir = fs::temp_directory_path() / ("trav_cli_drive_" + std::to_string(::getpid()));
+        fs::remove_all(dir);
+        fs::create_directories(dir);
+        const auto path = [&](const std::string &name) { return (dir / name).string(); };
+        std::ofstream(path("tiny.yaml"))
+            << "network: {backbone: resnet18, input_channels: rgb, feature_dim: 8, base_width: 4, bev_rows: 300,"
+               " bev_cols: 300, resolution: 0.2}\n"
+               "loss: {cluster_counts: [4, 8], queue_capacity: 512, pixels_per_class: 64, recluster_every_steps: 2,"
+               " warmup_epochs: 1}\n"
+               "training: {epochs: 1, batch_size: 2, learning_rate: 1.0e-3, max_steps_per_epoch: 3, seed: 3}\n";
+        Outcome outcome = runCommand("simulate --scenario offroad-summer --seed 4 --frames 8 --out " + path("drive"));
+        ASSERT_EQ(outcome.exit_code, 0) << outcome.output;
+        outcome = runCommand("bev --drive " + path("drive") + " --out " + path("data"));
+        ASSERT_EQ(outcome.exit_code, 0) << outcome.output;
+        outcome = runCommand("train --data " + path("data") + " --config " + path("tiny.yaml") + " --out " + path("model"));
+        ASSERT_EQ(outcome.exit_code, 0) << outcome.output;
+
+        const std::string common = "drive --scenario offroad-summer --seed 5 --model " + path("model");
+        outcome = runCommand(common + " --distance 25 --max-time 20 --plan-time 0.2 --out " + path("closed"));
+        ASSERT_EQ(outcome.exit_code, 0) << outcome.output;
+        EXPECT_NE(outcome.output.find("reached the goal"), std::string::npos) << outcome.output;
+        for (const char *file : {"drive.json", "route.csv", "route.png"})
+            EXPECT_TRUE(fs::exists(dir / "closed" / file)) << file;
+        std::ifstream json_file(dir / "closed" / "drive.json");
+        const nlohmann::json drive = nlohmann::json::parse(json_file);
+        EXPECT_EQ(drive.at("scenario"), "offroad-summer");
+        EXPECT_EQ(drive.at("seed"), 5);
+        EXPECT_EQ(drive.at("reached_goal"), true);
+        EXPECT_EQ(drive.at("stop_reason"), "goal");
+        EXPECT_LE(drive.at("final_distance_to_goal_m").get<double>(), 2.0);
+        EXPECT_GT(drive.at("distance_driven_m").get<double>(), 20.0);
+        EXPECT_GT(drive.at("average_speed_mps").get<double>(), 0.5);
+        EXPECT_NEAR(drive.at("average_speed_kmh").get<double>(), 3.6 * drive.at("average_speed_mps").get<double>(), 1e-9);
+        EXPECT_EQ(drive.at("collisions").at("count"), 0) << drive.at("collisions").dump();
+        EXPECT_TRUE(drive.at("collisions").at("first").is_null());
+        EXPECT_EQ(drive.at("interventions"), 0);
+        EXPECT_GT(drive.at("frames").get<int>(), 0);
+        EXPECT_GT(drive.at("replans").at("solved").get<int>(), 0);
+        EXPECT_LE(drive.at("replans").at("solved").get<int>(), drive.at("replans").at("tried").get<int>());
+        for (const char *stage : {"render", "cost_layer", "plan", "follow", "frame"})
+            EXPECT_TRUE(drive.at("timings").contains(stage)) << stage;
+        std::ifstream route_file(dir / "closed" / "route.csv");
+        std::string header;
+        std::getline(route_file, header);
+        EXPECT_EQ(header, "t,x,y,yaw,speed");
+
+        const std::string fresh = path("fresh");
+        const struct
+        {
+            std::string arguments, expected;
+        } cases[] = {
+            {"drive --scenario moon --model " + path("model") + " --out " + fresh, "moon"},
+            {common + " --goal 1e6,0 --out " + fresh, "outside the world"},
+            {common + " --goal 1,2,3 --out " + fresh, "--goal"},
+            {"drive --model " + path("missing") + " --out " + fresh, "missing"},
+            {common + " --frames-per-second 0 --out " + fresh, "frames_per_second"},
+            {common + " --out " + path("closed"), "not empty"},
+        };
+        for (const auto &c : cases)
+        {
+            outcome = runCommand(c.arguments);
+            EXPECT_EQ(outcome.exit_code, 2) << c.arguments << "\n" << outcome.output;
+            EXPECT_NE(outcome.output.find(c.expected), std::string::npos) << c.arguments << "\n" << outcome.output;
+            EXPECT_FALSE(fs::exists(fresh)) << c.arguments;
+        }
+        outcome = runCommand("drive --help");
+        for (const char *option : {"--scenario", "--seed", "--model", "--goal", "--distance", "--out", "--max-time",
+                                   "--plan-time", "--frames-per-second"})
+            EXPECT_NE(outcome.output.find(option), std::string::npos) << option;
+        fs::remove_all(dir);
+    }
+}  // namespace trav
+#endif

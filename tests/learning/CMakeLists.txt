@@ -2,5 +2,5 @@
 # model files, the BEV folder reader, and a tiny end-to-end training on a generated BEV folder
 # (SyntheticBevData.h; colour alone does not separate its classes).
 trav_add_test(trav_learning_tests
-  SOURCES LossesTest.cpp PrototypesTest.cpp ModelFilesTest.cpp DatasetTest.cpp TrainingTest.cpp
-  LIBS trav::learning opencv_core opencv_imgcodecs)
+  SOURCES LossesTest.cpp PrototypesTest.cpp ModelFilesTest.cpp DatasetTest.cpp TrainingTest.cpp BaselinesTest.cpp
+  LIBS trav::learning opencv_core opencv_imgcodecs opencv_imgproc)

@@ -56,12 +56,50 @@ namespace trav::learning
         std::string validate() const;
     };
 
+    /// \brief What is trained: the paper's method or one of the two baselines of its Table I, re-implemented on
+    /// the same BEV input (as the paper did).
+    enum class TrainingMethod
+    {
+        /// The method paper: eq. 5-12 on the self-supervised labels (wheel tracks + sure LiDAR obstacles).
+        Trav,
+        /// Schmid et al. 2022: an autoencoder (ReconstructionNet.h) trained to reconstruct only the traversed
+        /// (wheel-labelled) pixels; traversability from the reconstruction error. Reads `network` (backbone,
+        /// channels, base width, BEV size; feature_dim unused), `augmentation`, `training`, `baseline`.
+        SchmidAutoencoder,
+        /// Jung et al. 2024 (V-STRONG): contrastive learning (eq. 5's form) with positives = the region masks
+        /// that the wheel tracks touch and negatives = the other observed regions (RegionMasks.h: SLIC
+        /// superpixels stand in for SAM, which is not available here); LiDAR obstacles are not used. Needs
+        /// loss.use_cluster = loss.use_unlabel = false.
+        JungMaskContrast
+    };
+
+    /// \brief "trav" / "schmid-autoencoder" / "jung-mask-contrast".
+    const char *toString(TrainingMethod method);
+    /// \brief Parses toString(TrainingMethod). \throws InputError naming `what` and listing the choices.
+    TrainingMethod parseTrainingMethod(const std::string &text, const std::string &what);
+
+    /// \brief Settings of the baselines (TrainingMethod); the paper's method ignores them.
+    struct BaselineConfig
+    {
+        /// \brief Jung: SLIC superpixel size [m] on the BEV (> 0; 2 m = 10 cells at 0.2 m).
+        double region_size = 2.0;
+        /// \brief Jung: SLIC compactness ("ruler", > 0): larger = more regular, less colour-driven regions.
+        double region_ruler = 10.0;
+        int region_iterations = 5;  ///< Jung: SLIC iterations (>= 1)
+        /// \brief Schmid: traversed pixels per training frame whose errors define the error-to-traversability
+        /// mapping (ReconstructionNet.h), >= 1.
+        int error_samples_per_frame = 512;
+        std::string validate() const;
+    };
+
     /// \brief A training run.
     struct TrainingConfig
     {
+        TrainingMethod method = TrainingMethod::Trav;  ///< YAML: training.method
         NetworkConfig network;
         LossConfig loss;
         AugmentationConfig augmentation;
+        BaselineConfig baseline;
         int epochs = 60;                ///< paper: 60 (>= 1)
         int batch_size = 4;             ///< paper: 4 (>= 1)
         double learning_rate = 1e-4;    ///< Adam's initial rate (paper: 1e-4), > 0
@@ -78,7 +116,7 @@ namespace trav::learning
         std::string validate() const;
     };
 
-    /// \brief Reads a YAML config: sections `network`, `loss`, `augmentation`, `training` with the fields of
+    /// \brief Reads a YAML config: sections `network`, `loss`, `augmentation`, `baseline`, `training` with the fields of
     /// the structs above (training: the TrainingConfig scalars); a missing field keeps its default.
     /// \throws InputError naming the file and field: unreadable / malformed YAML, an unknown section or
     /// field (typos are errors), a wrong value, or a config that does not validate.

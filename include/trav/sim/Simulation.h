@@ -3,6 +3,7 @@
 /// \brief Simulating a whole recorded drive in the trav-drive/1 format (shared/specs/drive-format.md):
 /// the world, the vehicle's route, LiDAR sweeps, camera images and ground truth.
 
+#include "trav/drive/DriveSpec.h"
 #include "trav/sim/Scenario.h"
 #include "trav/sim/Sensors.h"
 #include "trav/sim/Vehicle.h"
@@ -34,6 +35,12 @@ namespace trav::sim
         /// \brief Empty when valid, else what is wrong, naming the option (e.g. "frames: must be > 0").
         std::string validate() const;
     };
+
+    /// \brief The simulated rig as drive.yaml describes it (what simulateDrive() writes there): name (options.name
+    /// or "sim-<scenario>-<seed>"), vehicle geometry (VehicleOptions::driveGeometry()), the LiDAR mount, the
+    /// camera (cameraModel()), gt and world_gt. A live consumer of simulated sensors (`trav drive`) builds its
+    /// online::TraversabilityCostLayer on it.
+    drive::DriveSpec simulatedRig(const SimulationOptions &options);
 
     /// \brief Called after each frame with the frames done and the total.
     using SimulationProgress = std::function<void(int done, int total)>;

@@ -49,6 +49,17 @@ namespace trav::sim
         double steering = 0.0;  ///< front-wheel angle [rad]
     };
 
+    /// \brief The vehicle frame on the terrain for the planar pose `rear_axle` (the rear axle centre's x, y
+    /// [m]) and heading `yaw` [rad]: origin between the rear wheels' ground points (plus base_to_ground along
+    /// z), x towards the midpoint of the front wheels' ground points, z normal to both axles (roll and pitch
+    /// from the four wheels' ground heights, World::heightAt). What driveRoute() reports.
+    Eigen::Isometry3d vehiclePoseOnTerrain(const World &world, const drive::VehicleGeometry &geometry,
+                                           const Eigen::Vector2d &rear_axle, double yaw);
+
+    /// \brief The route point where driveRoute() starts for `seed` (a seed-dependent arc length; heading along
+    /// the route).
+    const RoutePoint &routeStart(const World &world, unsigned seed);
+
     /// \brief Drives the route for `duration` [s] and returns the poses every 1/pose_rate_hz from stamp 0
     /// (stamps are exact multiples of the period in nanoseconds). Bicycle kinematics integrated at 1 kHz;
     /// pure pursuit on the route's centreline; speed between min_speed and max_speed (a slow random

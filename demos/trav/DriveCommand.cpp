@@ -1,0 +1,115 @@
+// trav drive: the closed-loop experiment. The vehicle drives a generated world on its own: rendered sensors ->
+// live cost layer -> Hybrid-A* replanning -> pure pursuit, with collisions counted against the ground truth.
+#include "../app/CliSupport.h"
+#include "../app/ClosedLoopDrive.h"
+#include "Commands.h"
+
+#include "trav/core/Error.h"
+
+#include <cstdio>
+#include <memory>
+
+namespace trav::app
+{
+    namespace
+    {
+        struct DriveCli
+        {
+            ClosedLoopOptions options;
+            std::string scenario = sim::toString(ClosedLoopOptions{}.scenario);
+            std::string goal;
+            std::string prototypes = "adaptive";
+            bool start_at_route_origin = false;
+        };
+
+        std::string scenarioNames()
+        {
+            std::string names;
+            for (const sim::Scenario scenario : sim::kAllScenarios)
+                names += (names.empty() ? "" : ", ") + std::string(sim::toString(scenario));
+            return names;
+        }
+
+        int runDrive(DriveCli cli)
+        {
+            cli.options.scenario = sim::parseScenario(cli.scenario);
+            cli.options.mode = online::parsePrototypeMode(cli.prototypes);
+            cli.options.start_at_seeded_point = !cli.start_at_route_origin;
+            if (!cli.goal.empty())
+            {
+                const std::vector<double> goal = parseNumberList(cli.goal, 2, "--goal");
+                cli.options.goal = Eigen::Vector2d(goal[0], goal[1]);
+            }
+            std::unique_ptr<ProgressBar> bar;
+            const ClosedLoopSummary summary = runClosedLoopDrive(cli.options, [&](const ClosedLoopProgress &p) {
+                if (!bar)
+                    bar = std::make_unique<ProgressBar>("drive", p.max_frames);
+                char note[128];
+                std::snprintf(note, sizeof note, "t %.1f s, %.1f m driven, %.1f m to go, %.1f m/s%s", p.t, p.distance_m,
+                              p.to_goal_m, p.speed, p.planned ? "" : ", no plan");
+                bar->advance(1, note);
+            });
+            if (bar)
+                bar->finish();
+            std::printf("trav drive: %s (%s) after %.1f s: %.1f m driven at %.2f m/s (%.1f km/h), %.1f m from the goal\n",
+                        summary.reached_goal ? "reached the goal" : "did not reach the goal", summary.stop_reason.c_str(),
+                        summary.duration_s, summary.distance_driven_m, summary.average_speed_mps,
+                        3.6 * summary.average_speed_mps, summary.final_distance_to_goal_m);
+            std::printf("  collisions: %zu", summary.collisions);
+            if (!summary.collision_events.empty())
+                std::printf(" (first at t %.1f s, x %.1f, y %.1f)", summary.collision_events.front().t,
+                            summary.collision_events.front().pose.x, summary.collision_events.front().pose.y);
+            std::printf("; interventions: %zu\n", summary.intervention_events.size());
+            std::printf("  frames: %zu (%.2f per wall-clock second); replans solved: %zu of %zu\n", summary.frames,
+                        summary.frames_per_wall_second, summary.plans_solved, summary.plans_tried);
+            for (const StageTiming &timing : summary.timings)
+                std::printf("  %-15s p50 %7.1f ms   p95 %7.1f ms\n", timing.stage.c_str(), timing.p50_ms, timing.p95_ms);
+            std::printf("  outputs in %s (drive.json, route.csv, route.png)\n", cli.options.out.c_str());
+            return summary.reached_goal ? kExitSuccess : kExitNoSolution;
+        }
+    }  // namespace
+
+    void addDriveCommand(CLI::App &app, CommandRunner &run)
+    {
+        auto cli = std::make_shared<DriveCli>();
+        ClosedLoopOptions &o = cli->options;
+        CLI::App *command = app.add_subcommand(
+            "drive", "closed loop: drive a simulated world autonomously (sensors -> live cost layer -> Hybrid-A* -> "
+                     "pure pursuit) and count collisions against its ground truth");
+        command->add_option("--scenario", cli->scenario, "world to generate, one of: " + scenarioNames())
+            ->capture_default_str();
+        command->add_option("--seed", o.seed, "world, start point and sensor noise seed")->capture_default_str();
+        command->add_option("--model", o.model, "model folder (trav train --out)")->required();
+        command->add_option("--out", o.out, "output folder (must not exist or be empty)")->required();
+        command->add_option("--goal", cli->goal,
+                            "world-frame goal x,y [m] (global path: the straight line to it); default: the route point "
+                            "--distance ahead");
+        command->add_option("--distance", o.distance, "without --goal: the goal lies this far ahead along the route [m]")
+            ->capture_default_str();
+        command->add_flag("--start-at-route-origin", cli->start_at_route_origin,
+                          "start at the route's s = 0 (default: where trav simulate --seed starts)");
+        command->add_option("--max-time", o.max_time, "simulated time limit [s]")->capture_default_str();
+        command->add_option("--plan-time", o.plan_time, "Hybrid-A* time limit per frame [s]")->capture_default_str();
+        command->add_option("--frames-per-second", o.frames_per_second,
+                            "sensor frames and replans per simulated second")
+            ->capture_default_str();
+        command->add_option("--goal-tolerance", o.goal_tolerance, "reached within this distance of the goal [m]")
+            ->capture_default_str();
+        command->add_option("--horizon", o.horizon, "sub-goals at most this far ahead along the global path [m]")
+            ->capture_default_str();
+        command->add_option("--speed", o.cruise_speed, "cruise speed limit [m/s]")->capture_default_str();
+        command->add_option("--max-failed-frames", o.max_failed_frames,
+                            "frames in a row without a plan before an intervention")
+            ->capture_default_str();
+        command->add_option("--max-interventions", o.max_interventions, "stop after this many interventions")
+            ->capture_default_str();
+        command->add_option("--prototypes", cli->prototypes,
+                            "adaptive (learn while driving) or fixed (the training set's, never updated)")
+            ->capture_default_str();
+        command->add_option("--bank", o.bank, "start from this prototype bank (prototypes.json)");
+        command->add_option("--calibration", o.calibration, "apply this calibration of T (calibration.json)");
+        command->add_option("--device", o.device, "cpu, cuda or cuda:N")->capture_default_str();
+        command->add_option("--threads", o.threads, "LibTorch CPU threads (0: its default)")->capture_default_str();
+        command->callback([cli, &run] { run = [cli] { return runDrive(*cli); }; });
+    }
+}  // namespace trav::app

@@ -1,0 +1,67 @@
+#include "TrainingSteps.h"
+
+#include <ATen/ATen.h>
+
+#include <algorithm>
+
+namespace trav::learning
+{
+    /// Flips / turns (image and label together) and colour jitter (RGB only, coloured cells only).
+    void augment(BevSample &sample, const AugmentationConfig &a, std::mt19937_64 &rng)
+    {
+        std::uniform_real_distribution<double> unit(0.0, 1.0);
+        if (a.flips && unit(rng) < 0.5)
+        {
+            sample.input = at::flip(sample.input, {2});
+            sample.label = at::flip(sample.label, {1});
+        }
+        if (a.flips && unit(rng) < 0.5)
+        {
+            sample.input = at::flip(sample.input, {1});
+            sample.label = at::flip(sample.label, {0});
+        }
+        if (a.rotations)
+        {
+            const bool square = sample.input.size(1) == sample.input.size(2);
+            const int turns = square ? static_cast<int>(rng() % 4) : 2 * static_cast<int>(rng() % 2);
+            if (turns != 0)
+            {
+                sample.input = at::rot90(sample.input, turns, {1, 2});
+                sample.label = at::rot90(sample.label, turns, {0, 1});
+            }
+        }
+        if (a.brightness > 0.0 || a.contrast > 0.0)
+        {
+            const double brightness = 1.0 + a.brightness * (2.0 * unit(rng) - 1.0);
+            const double contrast = 1.0 + a.contrast * (2.0 * unit(rng) - 1.0);
+            at::Tensor rgb = sample.input.slice(0, 0, 3);
+            const at::Tensor coloured = rgb.sum(0, true).gt(0).to(rgb.scalar_type());
+            const double count = std::max(1.0, coloured.sum().item<double>() * 3.0);
+            const double mean = (rgb * coloured).sum().item<double>() / count;
+            at::Tensor jittered = ((rgb - mean) * contrast + mean) * brightness;
+            sample.input = sample.input.clone();
+            sample.input.slice(0, 0, 3).copy_(jittered.clamp(0.0, 1.0) * coloured);
+        }
+        sample.input = sample.input.contiguous();
+        sample.label = sample.label.contiguous();
+    }
+
+    /// Up to `most` rows of `features` [P, D] where `mask` [P] holds, drawn without replacement.
+    at::Tensor samplePixels(const at::Tensor &features, const at::Tensor &mask, int most, at::Generator &generator)
+    {
+        const at::Tensor ids = mask.nonzero().squeeze(1);
+        const int64_t n = ids.size(0);
+        if (n <= most)
+            return features.index_select(0, ids.to(features.device()));
+        const at::Tensor pick = at::randperm(n, generator, at::TensorOptions().dtype(at::kLong)).slice(0, 0, most);
+        return features.index_select(0, ids.index_select(0, pick).to(features.device()));
+    }
+
+    double setLearningRate(torch::optim::Adam &optimizer, double lr)
+    {
+        for (auto &group : optimizer.param_groups())
+            static_cast<torch::optim::AdamOptions &>(group.options()).lr(lr);
+        return lr;
+    }
+
+}  // namespace trav::learning
