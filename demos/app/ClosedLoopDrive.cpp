@@ -459,7 +459,11 @@ namespace trav::app
         layer_options.bev.resolution = model.config().resolution;
         if (!options.calibration.empty())
             layer_options.calibration = eval::loadCalibration(options.calibration);
-        online::PrototypeBank bank = initialPrototypeBank(options.model, options.bank, options.mode,
+        std::string bank_path = options.bank;
+        if (bank_path.empty() && options.warm_start && options.mode == online::PrototypeMode::Adaptive &&
+            fs::exists(fs::path(options.model) / "prototypes.json"))
+            bank_path = (fs::path(options.model) / "prototypes.json").string();
+        online::PrototypeBank bank = initialPrototypeBank(options.model, bank_path, options.mode,
                                                           options.layer.prototypes, model.config().feature_dim);
         plugin::CostLayer layer;
         online::TraversabilityCostLayer costs(rig, std::move(model), layer_options, std::move(bank),
@@ -753,6 +757,7 @@ namespace trav::app
         json["model"] = options.model;
         json["device"] = options.device;
         json["prototypes"] = online::toString(options.mode);
+        json["initial_bank"] = bank_path.empty() ? nlohmann::ordered_json() : nlohmann::ordered_json(bank_path);
         json["start"] = {{"x", summary.start.x}, {"y", summary.start.y}, {"yaw", summary.start.yaw}};
         json["goal"] = {{"x", summary.goal.x()}, {"y", summary.goal.y()},
                         {"source", options.goal ? "given" : "route"},

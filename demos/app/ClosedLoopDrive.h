@@ -141,6 +141,11 @@ namespace trav::app
         int threads = 1;  ///< LibTorch intra-op CPU threads (0: LibTorch's default), >= 0
         online::PrototypeMode mode = online::PrototypeMode::Adaptive;
         std::string bank;         ///< the bank to start from (see initialPrototypeBank)
+        /// \brief Adaptive without `bank`: start from `<model>/prototypes.json` (the training set's prototypes,
+        /// written by trav train) when it exists, and adapt from there. False: a fresh queue, which scores every
+        /// cell 0 until the wheels touch observed ground (the LiDAR's blind zone: at rest they never do), so the
+        /// first replans fail and the first intervention bootstraps the queue.
+        bool warm_start = true;
         std::string calibration;  ///< a calibration.json applied to T; empty: none
         sim::SimulationOptions simulation;
         online::CostLayerOptions layer;

@@ -131,7 +131,7 @@ namespace trav::app
             void score(const std::string &table, sim::Scenario scenario, const std::string &method,
                        const fs::path &drive_folder, const fs::path &prediction);
             void writeFigure();
-            void writeReport(double seconds);
+            void writeReport(double seconds, bool complete);
 
             ReproductionOptions options_;
             ReproductionProgress progress_;
@@ -142,6 +142,7 @@ namespace trav::app
             std::vector<std::string> commands_;
             std::vector<ReproductionRow> rows_;
             std::vector<std::pair<sim::Scenario, std::vector<fs::path>>> figure_;  ///< per scenario: Schmid, Jung, ours
+            std::chrono::steady_clock::time_point started_ = std::chrono::steady_clock::now();
         };
 
         void Reproduction::simulate(sim::Scenario scenario, unsigned seed, int frames, const fs::path &folder)
@@ -252,11 +253,13 @@ namespace trav::app
             row.coverage = evaluation.coverage;
             row.prediction = fs::relative(prediction, root_).string();
             rows_.push_back(row);
+            // The report so far: a long run that stops early still leaves its finished rows.
+            writeReport(std::chrono::duration<double>(std::chrono::steady_clock::now() - started_).count(), false);
         }
 
         ReproductionSummary Reproduction::run()
         {
-            const auto started = std::chrono::steady_clock::now();
+            started_ = std::chrono::steady_clock::now();
             const auto has = [&](sim::Scenario s) {
                 return std::find(options_.scenarios.begin(), options_.scenarios.end(), s) != options_.scenarios.end();
             };
@@ -326,8 +329,8 @@ namespace trav::app
                 score("II", sim::Scenario::OffroadWinter, "L1+L2+L3, adaptive prototypes", winter, adaptive);
             }
             writeFigure();
-            const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
-            writeReport(seconds);
+            const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - started_).count();
+            writeReport(seconds, true);
             return ReproductionSummary{rows_, seconds};
         }
 
@@ -407,9 +410,11 @@ namespace trav::app
             }
         }
 
-        void Reproduction::writeReport(double seconds)
+        void Reproduction::writeReport(double seconds, bool complete)
         {
             std::ostringstream md;
+            if (!complete)
+                md << "**In progress (step " << step_ << " of " << steps_ << "): the rows so far.**\n\n";
             const std::time_t now = std::time(nullptr);
             char date[32];
             std::strftime(date, sizeof date, "%Y-%m-%d %H:%M UTC", std::gmtime(&now));
@@ -475,6 +480,7 @@ namespace trav::app
                                 {"fpr", finite(r.fpr)},      {"fnr", finite(r.fnr)},        {"coverage", finite(r.coverage)},
                                 {"prediction", r.prediction}});
             const nlohmann::json report = {{"format", "trav-reproduction/1"}, {"quick", options_.quick},
+                                           {"complete", complete},
                                            {"train_seed", options_.train_seed}, {"test_seed", options_.test_seed},
                                            {"seconds", seconds},              {"rows", rows},
                                            {"commands", commands_}};

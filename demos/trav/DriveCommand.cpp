@@ -106,7 +106,10 @@ namespace trav::app
         command->add_option("--prototypes", cli->prototypes,
                             "adaptive (learn while driving) or fixed (the training set's, never updated)")
             ->capture_default_str();
-        command->add_option("--bank", o.bank, "start from this prototype bank (prototypes.json)");
+        command->add_option("--bank", o.bank,
+                            "start from this prototype bank (default, adaptive: the model's prototypes.json)");
+        command->add_flag("!--cold-start", o.warm_start,
+                          "adaptive: start from an empty prototype queue instead of the model's prototypes.json");
         command->add_option("--calibration", o.calibration, "apply this calibration of T (calibration.json)");
         command->add_option("--device", o.device, "cpu, cuda or cuda:N")->capture_default_str();
         command->add_option("--threads", o.threads, "LibTorch CPU threads (0: its default)")->capture_default_str();

@@ -14,3 +14,8 @@ if(TARGET trav_embed_live_example)
   target_compile_definitions(trav_cli_tests PRIVATE TRAV_EMBED_LIVE_EXAMPLE="$<TARGET_FILE:trav_embed_live_example>")
   add_dependencies(trav_cli_tests trav_embed_live_example)
 endif()
+
+# trav reproduce --quick end to end: one process (~1 min in Release; TRAV_SLOW_TESTS, off under ASan).
+if(TARGET trav_online AND TRAV_SLOW_TESTS)
+  trav_add_test(trav_reproduce_tests WHOLE SOURCES ReproduceTest.cpp LIBS trav_app)
+endif()

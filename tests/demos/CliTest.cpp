@@ -323,6 +323,38 @@ namespace trav
         outcome = runCommand("calibrate --data " + path("missing") + " --pred " + path("adaptive"));
         EXPECT_EQ(outcome.exit_code, 2) << outcome.output;
 
+        // The baselines of Table I: trained by `trav train` (training.method), run by `trav predict`, scored by eval.
+        for (const char *method : {"schmid-autoencoder", "jung-mask-contrast"})
+        {
+            const std::string name(method);
+            std::ofstream(path(name + ".yaml"))
+                << "network: {backbone: resnet18, input_channels: rgb+geometry, feature_dim: 8, base_width: 4}\n"
+                   "loss: {use_cluster: "
+                << (name == "jung-mask-contrast" ? "false" : "true") << ", use_unlabel: "
+                << (name == "jung-mask-contrast" ? "false" : "true")
+                << ", pixels_per_class: 64}\ntraining: {method: " << name
+                << ", epochs: 1, batch_size: 2, learning_rate: 1.0e-3, max_steps_per_epoch: 2}\n";
+            outcome = runCommand("train --data " + path("data") + " --config " + path(name + ".yaml") + " --out " +
+                                 path(name));
+            ASSERT_EQ(outcome.exit_code, 0) << outcome.output;
+            EXPECT_EQ(fs::exists(dir / name / "prototypes.json"), name == "jung-mask-contrast");
+            outcome = runCommand("predict --data " + path("data") + " --model " + path(name) + " --out " +
+                                 path(name + "-pred"));
+            ASSERT_EQ(outcome.exit_code, 0) << outcome.output;
+            EXPECT_TRUE(fs::exists(dir / (name + "-pred") / "traversability" / "000011.png"));
+            outcome = runCommand("eval --drive " + path("drive") + " --pred " + path(name + "-pred"));
+            ASSERT_EQ(outcome.exit_code, 0) << outcome.output;
+            std::ifstream scored(dir / (name + "-pred") / "eval" / "metrics.json");
+            const nlohmann::json m = nlohmann::json::parse(scored);
+            EXPECT_EQ(m.at("frames").at("scored"), 12) << m.dump();
+            EXPECT_EQ(m.at("method"), name == "jung-mask-contrast" ? "jung-mask-contrast-offline" : name);
+        }
+        outcome = runCommand("predict --data " + path("data") + " --model " + path("data") + " --out " + path("bad"));
+        EXPECT_EQ(outcome.exit_code, 2) << outcome.output;  // not a model folder
+        outcome = runCommand("run --drive " + path("drive") + " --model " + path("model") + " --out " +
+                             path("network-only") + " --no-obstacle-override");
+        ASSERT_EQ(outcome.exit_code, 0) << outcome.output;
+
         // The live embedding example: perception on one thread, replanning on the other, on the same drive.
         const std::string embed = std::string(TRAV_EMBED_LIVE_EXAMPLE) + " " + path("drive") + " " + path("model") +
                                   " 30 0 > " + path("embed.txt") + " 2>&1";
