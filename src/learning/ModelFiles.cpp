@@ -5,7 +5,7 @@
 
 #include "AtomicWrite.h"
 #include "FileHash.h"
-#include "WeightsFile.h"
+#include "ModelFileParts.h"
 
 #include "trav/core/Error.h"
 
@@ -26,23 +26,6 @@ namespace trav::learning
 
     namespace
     {
-        template <typename T>
-        T field(const YAML::Node &node, const char *key, const std::string &file)
-        {
-            const YAML::Node value = node[key];
-            if (!value)
-                throw InputError(file + ": missing field '" + key + "'");
-            try
-            {
-                return value.as<T>();
-            }
-            catch (const YAML::Exception &)
-            {
-                throw InputError(file + ": field '" + key + "' has a wrong value '" +
-                                 (value.IsScalar() ? value.Scalar() : std::string("(not a scalar)")) + "'");
-            }
-        }
-
         std::string sizesText(const at::Tensor &t)
         {
             std::ostringstream text;
@@ -75,7 +58,9 @@ namespace trav::learning
         return device;
     }
 
-    void writeWeightsFile(torch::nn::Module &module, const std::string &weights)
+    namespace
+    {
+        void writeWeightsFile(torch::nn::Module &module, const std::string &weights)
     {
         writeAtomically(weights, [&](const std::string &temp) {
             torch::serialize::OutputArchive archive;
@@ -142,20 +127,23 @@ namespace trav::learning
             copyInto(b.key(), b.value(), true);
     }
 
-    void saveModel(TraversabilityNet &net, const std::string &dir)
+    }  // namespace
+
+    void writeModelFolder(torch::nn::Module &module, const std::string &dir, const char *format, const std::string &comment,
+                          const NetworkConfig &c, const std::function<void(YAML::Emitter &)> &extra)
     {
         std::error_code error;
         fs::create_directories(dir, error);
         if (error)
             throw InputError(dir + ": cannot create the model folder (" + error.message() + ")");
         const std::string weights = (fs::path(dir) / kModelWeightsFile).string();
-        writeWeightsFile(*net, weights);
-        const NetworkConfig &c = net->config();
+        writeWeightsFile(module, weights);
         YAML::Emitter yaml;
         yaml.SetDoublePrecision(15);  // 0.2 stays 0.2 and reads back to the same double
-        yaml << YAML::Comment("trav traversability model (trav::learning); weights in " + std::string(kModelWeightsFile));
+        yaml.SetFloatPrecision(9);
+        yaml << YAML::Comment(comment + "; weights in " + std::string(kModelWeightsFile));
         yaml << YAML::BeginMap;
-        yaml << YAML::Key << "format" << YAML::Value << kModelFormat;
+        yaml << YAML::Key << "format" << YAML::Value << format;
         yaml << YAML::Key << "backbone" << YAML::Value << toString(c.backbone);
         yaml << YAML::Key << "input_channels" << YAML::Value << toString(c.channels);
         yaml << YAML::Key << "channel_names" << YAML::Value << YAML::Flow << channelNames(c.channels);
@@ -164,6 +152,8 @@ namespace trav::learning
         yaml << YAML::Key << "bev_rows" << YAML::Value << c.bev_rows;
         yaml << YAML::Key << "bev_cols" << YAML::Value << c.bev_cols;
         yaml << YAML::Key << "resolution" << YAML::Value << c.resolution;
+        if (extra)
+            extra(yaml);
         yaml << YAML::Key << "weights" << YAML::Value << kModelWeightsFile;
         yaml << YAML::Key << "weights_bytes" << YAML::Value << static_cast<unsigned long long>(fs::file_size(weights));
         yaml << YAML::Key << "weights_fnv1a64" << YAML::Value << fnv1a64File(weights);
@@ -172,9 +162,9 @@ namespace trav::learning
         writeTextAtomically((fs::path(dir) / kModelConfigFile).string(), std::string(yaml.c_str()) + "\n");
     }
 
-    NetworkConfig readModelConfig(const std::string &dir)
+    YAML::Node readModelFile(const std::string &dir, const char *format, std::string &file)
     {
-        const std::string file = (fs::path(dir) / kModelConfigFile).string();
+        file = (fs::path(dir) / kModelConfigFile).string();
         if (!fs::is_regular_file(file))
             throw InputError(file + ": missing (not a trav model folder)");
         YAML::Node root;
@@ -188,31 +178,51 @@ namespace trav::learning
         }
         if (!root.IsMap())
             throw InputError(file + ": not a YAML map");
-        const auto format = field<std::string>(root, "format", file);
-        if (format != kModelFormat)
-            throw InputError(file + ": format '" + format + "' is not " + kModelFormat);
+        const auto found = modelField<std::string>(root, "format", file);
+        if (found != format)
+            throw InputError(file + ": format '" + found + "' is not " + format);
+        return root;
+    }
+
+    NetworkConfig readNetworkFields(const YAML::Node &root, const std::string &file)
+    {
         NetworkConfig config;
-        config.backbone = parseBackbone(field<std::string>(root, "backbone", file), file + ": backbone");
-        config.channels = parseInputChannels(field<std::string>(root, "input_channels", file), file + ": input_channels");
-        config.feature_dim = field<int>(root, "feature_dim", file);
-        config.base_width = field<int>(root, "base_width", file);
-        config.bev_rows = field<int>(root, "bev_rows", file);
-        config.bev_cols = field<int>(root, "bev_cols", file);
-        config.resolution = field<double>(root, "resolution", file);
+        config.backbone = parseBackbone(modelField<std::string>(root, "backbone", file), file + ": backbone");
+        config.channels = parseInputChannels(modelField<std::string>(root, "input_channels", file), file + ": input_channels");
+        config.feature_dim = modelField<int>(root, "feature_dim", file);
+        config.base_width = modelField<int>(root, "base_width", file);
+        config.bev_rows = modelField<int>(root, "bev_rows", file);
+        config.bev_cols = modelField<int>(root, "bev_cols", file);
+        config.resolution = modelField<double>(root, "resolution", file);
         throwIfInvalid(config, file);
         return config;
     }
 
+    void loadWeights(torch::nn::Module &module, const std::string &dir, const YAML::Node &root, const std::string &file)
+    {
+        const std::string weights = (fs::path(dir) / kModelWeightsFile).string();
+        checkWeightsFile(weights, modelField<unsigned long long>(root, "weights_bytes", file),
+                         modelField<std::string>(root, "weights_fnv1a64", file));
+        readWeightsFile(module, weights);
+    }
+
+    void saveModel(TraversabilityNet &net, const std::string &dir)
+    {
+        writeModelFolder(*net, dir, kModelFormat, "trav traversability model (trav::learning)", net->config());
+    }
+
+    NetworkConfig readModelConfig(const std::string &dir)
+    {
+        std::string file;
+        return readNetworkFields(readModelFile(dir, kModelFormat, file), file);
+    }
+
     TraversabilityNet loadNetwork(const std::string &dir, const c10::Device &device)
     {
-        const NetworkConfig config = readModelConfig(dir);
-        const std::string yaml_file = (fs::path(dir) / kModelConfigFile).string();
-        const YAML::Node root = YAML::LoadFile(yaml_file);
-        const std::string weights = (fs::path(dir) / kModelWeightsFile).string();
-        checkWeightsFile(weights, field<unsigned long long>(root, "weights_bytes", yaml_file),
-                         field<std::string>(root, "weights_fnv1a64", yaml_file));
-        TraversabilityNet net(config);
-        readWeightsFile(*net, weights);
+        std::string file;
+        const YAML::Node root = readModelFile(dir, kModelFormat, file);
+        TraversabilityNet net(readNetworkFields(root, file));
+        loadWeights(*net, dir, root, file);
         net->to(device);
         net->eval();
         return net;

@@ -3,10 +3,8 @@
 #include "trav/learning/DeviceSelection.h"
 #include "trav/learning/ModelFiles.h"
 
-#include "AtomicWrite.h"
-#include "FileHash.h"
 #include "NetworkBlocks.h"
-#include "WeightsFile.h"
+#include "ModelFileParts.h"
 
 #include "trav/core/Error.h"
 
@@ -14,7 +12,6 @@
 #include <c10/core/InferenceMode.h>
 #include <torch/nn/functional/upsampling.h>
 #include <torch/nn/modules/activation.h>
-#include <torch/version.h>
 #include <yaml-cpp/yaml.h>
 
 #include <algorithm>
@@ -40,37 +37,6 @@ namespace trav::learning
                                          .align_corners(false));
         }
 
-        YAML::Node loadYaml(const std::string &file)
-        {
-            if (!fs::is_regular_file(file))
-                throw InputError(file + ": missing (not a trav model folder)");
-            try
-            {
-                YAML::Node root = YAML::LoadFile(file);
-                if (!root.IsMap())
-                    throw InputError(file + ": not a YAML map");
-                return root;
-            }
-            catch (const YAML::Exception &e)
-            {
-                throw InputError(file + ": malformed YAML (" + e.what() + ")");
-            }
-        }
-
-        template <typename T>
-        T field(const YAML::Node &root, const char *key, const std::string &file)
-        {
-            if (!root[key])
-                throw InputError(file + ": missing field '" + key + "'");
-            try
-            {
-                return root[key].as<T>();
-            }
-            catch (const YAML::Exception &)
-            {
-                throw InputError(file + ": field '" + key + "' has a wrong value");
-            }
-        }
     }  // namespace
 
     ReconstructionNetImpl::ReconstructionNetImpl(const NetworkConfig &config) : config_(config)
@@ -179,35 +145,11 @@ namespace trav::learning
     // --- files ------------------------------------------------------------------------------------------------
     void saveReconstructionModel(ReconstructionNet &net, const ErrorSurvival &mapping, const std::string &dir)
     {
-        std::error_code error;
-        fs::create_directories(dir, error);
-        if (error)
-            throw InputError(dir + ": cannot create the model folder (" + error.message() + ")");
-        const std::string weights = (fs::path(dir) / kModelWeightsFile).string();
-        writeWeightsFile(*net, weights);
-        const NetworkConfig &c = net->config();
-        YAML::Emitter yaml;
-        yaml.SetDoublePrecision(15);
-        yaml.SetFloatPrecision(9);
-        yaml << YAML::Comment("trav autoencoder baseline (Schmid et al. 2022, trav::learning); weights in " +
-                              std::string(kModelWeightsFile));
-        yaml << YAML::BeginMap;
-        yaml << YAML::Key << "format" << YAML::Value << kAutoencoderFormat;
-        yaml << YAML::Key << "method" << YAML::Value << "schmid-autoencoder";
-        yaml << YAML::Key << "backbone" << YAML::Value << toString(c.backbone);
-        yaml << YAML::Key << "input_channels" << YAML::Value << toString(c.channels);
-        yaml << YAML::Key << "channel_names" << YAML::Value << YAML::Flow << channelNames(c.channels);
-        yaml << YAML::Key << "base_width" << YAML::Value << c.base_width;
-        yaml << YAML::Key << "bev_rows" << YAML::Value << c.bev_rows;
-        yaml << YAML::Key << "bev_cols" << YAML::Value << c.bev_cols;
-        yaml << YAML::Key << "resolution" << YAML::Value << c.resolution;
-        yaml << YAML::Key << "error_quantiles" << YAML::Value << YAML::Flow << mapping.quantiles();
-        yaml << YAML::Key << "weights" << YAML::Value << kModelWeightsFile;
-        yaml << YAML::Key << "weights_bytes" << YAML::Value << static_cast<unsigned long long>(fs::file_size(weights));
-        yaml << YAML::Key << "weights_fnv1a64" << YAML::Value << fnv1a64File(weights);
-        yaml << YAML::Key << "torch_version" << YAML::Value << TORCH_VERSION;
-        yaml << YAML::EndMap;
-        writeTextAtomically((fs::path(dir) / kModelConfigFile).string(), std::string(yaml.c_str()) + "\n");
+        writeModelFolder(*net, dir, kAutoencoderFormat, "trav autoencoder baseline (Schmid et al. 2022, trav::learning)",
+                         net->config(), [&](YAML::Emitter &yaml) {
+                             yaml << YAML::Key << "method" << YAML::Value << "schmid-autoencoder";
+                             yaml << YAML::Key << "error_quantiles" << YAML::Value << YAML::Flow << mapping.quantiles();
+                         });
     }
 
     bool isReconstructionModel(const std::string &dir)
@@ -236,26 +178,13 @@ namespace trav::learning
     {
         throwIfInvalid(options, "inference options");
         const c10::Device device = selectDevice(options.device, "inference device");
-        const std::string file = (fs::path(dir) / kModelConfigFile).string();
-        const YAML::Node root = loadYaml(file);
-        const auto format = field<std::string>(root, "format", file);
-        if (format != kAutoencoderFormat)
-            throw InputError(file + ": format '" + format + "' is not " + kAutoencoderFormat);
-        NetworkConfig config;
-        config.backbone = parseBackbone(field<std::string>(root, "backbone", file), file + ": backbone");
-        config.channels = parseInputChannels(field<std::string>(root, "input_channels", file), file + ": input_channels");
-        config.base_width = field<int>(root, "base_width", file);
-        config.bev_rows = field<int>(root, "bev_rows", file);
-        config.bev_cols = field<int>(root, "bev_cols", file);
-        config.resolution = field<double>(root, "resolution", file);
-        throwIfInvalid(config, file);
-        ErrorSurvival mapping =
-            ErrorSurvival::fromQuantiles(field<std::vector<float>>(root, "error_quantiles", file), file + ": error_quantiles");
-        const std::string weights = (fs::path(dir) / kModelWeightsFile).string();
-        checkWeightsFile(weights, field<unsigned long long>(root, "weights_bytes", file),
-                         field<std::string>(root, "weights_fnv1a64", file));
+        std::string file;
+        const YAML::Node root = readModelFile(dir, kAutoencoderFormat, file);
+        const NetworkConfig config = readNetworkFields(root, file);
+        ErrorSurvival mapping = ErrorSurvival::fromQuantiles(modelField<std::vector<float>>(root, "error_quantiles", file),
+                                                             file + ": error_quantiles");
         ReconstructionNet net(config);
-        readWeightsFile(*net, weights);
+        loadWeights(*net, dir, root, file);
         net->to(device);
         net->eval();
         return ReconstructionModel(std::move(net), config, std::move(mapping), device);
