@@ -40,7 +40,8 @@ namespace trav::app
     TEST(ClosedLoopFootprint, CountsTheSamplesOverAKnownObstacle)
     {
         const sim::World world = worldWithRock();
-        const drive::VehicleGeometry geometry;  // 4.5 m x 2 m, rear overhang 1 m (the default car)
+        drive::VehicleGeometry geometry;  // 4.5 m x 2 m (the default car)
+        geometry.rear_overhang = 1.0;
         // Far from the rock: (45 + 1) x (20 + 1) samples at 0.1 m, none on an obstacle.
         const FootprintCheck free = checkFootprint(world, geometry, {0.0, 0.0, 0.0});
         EXPECT_EQ(free.samples, 46u * 21u);
