@@ -371,6 +371,8 @@ namespace trav::app
             return "frames_per_second: must lie in (0, 20], got " + std::to_string(frames_per_second);
         if (!std::isfinite(horizon) || horizon <= min_horizon)
             return "horizon: must be > min_horizon, got " + std::to_string(horizon);
+        if (!std::isfinite(safety_margin) || safety_margin < 0.0 || safety_margin > 5.0)
+            return "safety_margin: must lie in [0, 5] m, got " + std::to_string(safety_margin);
         if (max_failed_frames < 1)
             return "max_failed_frames: must be >= 1, got " + std::to_string(max_failed_frames);
         if (max_interventions < 0)
@@ -471,7 +473,8 @@ namespace trav::app
                                                   layer.publish(std::move(map), stamp);
                                               });
         plugin::PlanningOptions planning = options.planning;
-        planning.footprint = {geometry.length, geometry.width, geometry.rearOverhang()};
+        const double margin = options.safety_margin;
+        planning.footprint = {geometry.length + 2.0 * margin, geometry.width + 2.0 * margin, geometry.rearOverhang() + margin};
         planning.turning_radius = options.turning_radius_margin * simulation.vehicle.minTurningRadius();
         throwIfInvalid(planning, "trav drive: planning");
 

@@ -135,6 +135,10 @@ namespace trav::app
         /// \brief Planning turning radius = this x the vehicle's minimum (wheelbase / tan max_steering), >= 1:
         /// the margin lets pure pursuit follow plans with a rate-limited steering.
         double turning_radius_margin = 1.25;
+        /// \brief The planning footprint is the vehicle's body grown by this on every side [m], >= 0: pure pursuit
+        /// cuts the inside of curves by a few decimetres, so a plan that only just clears an obstacle is not driven
+        /// clear of it.
+        double safety_margin = 0.3;
         double integration_step = 0.001;  ///< follower and kinematics step [s], in (0, 0.05]
         double collision_spacing = 0.1;   ///< footprint grid [m] and the travel between two checks, > 0
         std::string device = "cpu";
@@ -150,7 +154,7 @@ namespace trav::app
         sim::SimulationOptions simulation;
         online::CostLayerOptions layer;
         /// \brief Forward-only (Dubins) Hybrid-A*, unobserved cells allowed at a cost. The footprint and the
-        /// turning radius are replaced by the vehicle's (see turning_radius_margin).
+        /// turning radius are replaced by the vehicle's (see safety_margin, turning_radius_margin).
         plugin::PlanningOptions planning = defaultClosedLoopPlanning();
 
         static plugin::PlanningOptions defaultClosedLoopPlanning();

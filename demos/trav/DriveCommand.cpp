@@ -98,6 +98,8 @@ namespace trav::app
         command->add_option("--horizon", o.horizon, "sub-goals at most this far ahead along the global path [m]")
             ->capture_default_str();
         command->add_option("--speed", o.cruise_speed, "cruise speed limit [m/s]")->capture_default_str();
+        command->add_option("--safety-margin", o.safety_margin, "planning footprint = the body grown by this per side [m]")
+            ->capture_default_str();
         command->add_option("--max-failed-frames", o.max_failed_frames,
                             "frames in a row without a plan before an intervention")
             ->capture_default_str();
