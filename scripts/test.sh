@@ -30,8 +30,9 @@ mkdir -p build
 build_and_test release "" -DCMAKE_BUILD_TYPE=Release
 if [ "$QUICK" -eq 0 ]; then
   export ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1
-  # The end-to-end training test (TRAV_SLOW_TESTS) runs in Release only: under ASan it took 19 minutes (it passed),
-  # and each of its parts (simulator, dataset, trainer, cost layer) has its own suite here.
+  # The end-to-end tests (TRAV_SLOW_TESTS: training on a generated drive, trav reproduce --quick) run in Release
+  # only: under ASan the first took 19 minutes (it passed), and each of their parts (simulator, dataset, trainer,
+  # baselines, cost layer, CLI) has its own suite here.
   build_and_test asan-ubsan "" -DCMAKE_BUILD_TYPE=RelWithDebInfo -DTRAV_SANITIZE=ON \
     -DTRAV_BUILD_BENCHMARKS=OFF -DTRAV_INSTALL_TEST=OFF -DTRAV_SLOW_TESTS=OFF
   export TSAN_OPTIONS=halt_on_error=1:second_deadlock_stack=1

@@ -100,6 +100,11 @@ namespace trav::app
         command->add_option("--speed", o.cruise_speed, "cruise speed limit [m/s]")->capture_default_str();
         command->add_option("--safety-margin", o.safety_margin, "planning footprint = the body grown by this per side [m]")
             ->capture_default_str();
+        command->add_option("--lethal-probability", o.planning.lethal_probability,
+                            "observed cells with traversability below this are obstacles for the planner")
+            ->capture_default_str();
+        command->add_option("--cost-weight", o.planning.cost.weight, "state cost 1 + w (1 - T) per metre")
+            ->capture_default_str();
         command->add_option("--max-failed-frames", o.max_failed_frames,
                             "frames in a row without a plan before an intervention")
             ->capture_default_str();

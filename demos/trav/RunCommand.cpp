@@ -66,6 +66,14 @@ namespace trav::app
                             "adaptive (learn while driving) or fixed (the training set's, never updated)")
             ->capture_default_str();
         command->add_option("--bank", cli->options.bank, "start from this prototype bank (prototypes.json)");
+        command->add_option("--capacity", cli->options.layer.prototypes.capacity,
+                            "most prototypes the queue holds (then the closest two merge)")
+            ->capture_default_str();
+        command->add_option("--alpha", cli->options.layer.prototypes.new_prototype_similarity,
+                            "a wheel sample less similar than this to every prototype opens a new one")
+            ->capture_default_str();
+        command->add_option("--momentum", cli->options.layer.prototypes.momentum, "momentum of a prototype's update")
+            ->capture_default_str();
         command->add_option("--calibration", cli->options.calibration,
                             "apply this calibration of T (trav calibrate's calibration.json)");
         command->add_option("--device", cli->options.device, "cpu, cuda or cuda:N")->capture_default_str();
