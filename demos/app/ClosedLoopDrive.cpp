@@ -348,6 +348,10 @@ namespace trav::app
     {
         plugin::PlanningOptions planning = LiveRunOptions::defaultLivePlanning();
         planning.space = plugin::SpaceType::Dubins;  // the follower drives forward only
+        // Cost 1 + 12 (1 - T) per metre: a detour of 12 m pays for a metre on T = 0 ground. With the default weight
+        // of 4 the plans cut curves over low-T fringes of the track (3 collisions in 300 m on offroad-summer seed 8,
+        // where this weight was chosen; held-out seeds 11-13: 0 collisions either way, docs/BENCHMARKS.md).
+        planning.cost.weight = 12.0;
         return planning;
     }
 

@@ -153,7 +153,8 @@ namespace trav::app
         std::string calibration;  ///< a calibration.json applied to T; empty: none
         sim::SimulationOptions simulation;
         online::CostLayerOptions layer;
-        /// \brief Forward-only (Dubins) Hybrid-A*, unobserved cells allowed at a cost. The footprint and the
+        /// \brief Forward-only (Dubins) Hybrid-A*, unobserved cells allowed at a cost, cost weight 12 (low-T ground
+        /// is avoided at the price of longer paths). The footprint and the
         /// turning radius are replaced by the vehicle's (see safety_margin, turning_radius_margin).
         plugin::PlanningOptions planning = defaultClosedLoopPlanning();
 
