@@ -459,10 +459,11 @@ namespace trav::app
                    << header << "| --- | --- | --- | --- | --- | --- | --- | --- | --- |\n";
                 writeBlock(md, ablation, false);
             }
-            md << "\n## Qualitative figure\n\nPer scenario, the middle frame of its test drive: input BEV, ground "
-                  "truth (green traversable, red not, grey unknown), Schmid, Jung, ours (traversability from red 0 to "
-                  "green 1; black unobserved).\n\n![qualitative](qualitative.png)\n\n"
-               << "## Versions\n\n- LibTorch " << TORCH_VERSION << ", OpenCV " << CV_VERSION << ", OMPL " << OMPL_MAJOR_VERSION << '.' << OMPL_MINOR_VERSION << '.'
+            if (complete)  // the figure is drawn once every scenario has its predictions
+                md << "\n## Qualitative figure\n\nPer scenario, the middle frame of its test drive: input BEV, ground "
+                      "truth (green traversable, red not, grey unknown), Schmid, Jung, ours (traversability from red 0 "
+                      "to green 1; black unobserved).\n\n![qualitative](qualitative.png)\n";
+            md << "\n## Versions\n\n- LibTorch " << TORCH_VERSION << ", OpenCV " << CV_VERSION << ", OMPL " << OMPL_MAJOR_VERSION << '.' << OMPL_MINOR_VERSION << '.'
                << OMPL_PATCH_VERSION
                << "\n- configs: `configs/*.yaml` here (each training's, as `trav train --config` reads it)\n\n"
                << "## Commands\n\nWhat this run did, step by step, as `trav` commands:\n\n```\n";
