@@ -71,6 +71,14 @@ namespace trav::app
             throw InputError("cannot create the output folder '" + path + "': " + error.message());
     }
 
+    void requireEmptyOrAbsent(const std::string &path)
+    {
+        std::error_code error;
+        if (std::filesystem::exists(path, error) &&
+            !(std::filesystem::is_directory(path, error) && std::filesystem::is_empty(path, error)))
+            throw InputError(path + ": output folder exists and is not empty (choose another)");
+    }
+
     ProgressBar::ProgressBar(std::string label, std::size_t total)
       : label_(std::move(label))
       , total_(total)

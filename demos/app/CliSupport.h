@@ -31,6 +31,9 @@ namespace trav::app
 
     /// \brief Creates a folder (and its parents). \throws InputError when that fails.
     void createDirectories(const std::string &path);
+    /// \brief \throws InputError naming `path` when it exists and is not an empty folder (commands never write into
+    /// an earlier run's output).
+    void requireEmptyOrAbsent(const std::string &path);
 
     /// \brief A one-line progress bar on stderr: count, percentage, rate and ETA. Silent when stderr is
     /// not a terminal, except for a final summary line.

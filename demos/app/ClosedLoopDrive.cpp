@@ -5,7 +5,6 @@
 #include "PlanningJob.h"
 
 #include "trav/core/Error.h"
-#include "trav/eval/Calibration.h"
 #include "trav/io/AtomicFile.h"
 #include "trav/learning/TraversabilityModel.h"
 #include "trav/plugin/CostLayer.h"
@@ -34,11 +33,6 @@ namespace trav::app
         constexpr double kRouteSamplePeriod = 0.1;  ///< [s] route.csv rate
         constexpr double kMapResolution = 0.2;     ///< [m] route.png cells
         constexpr double kMapMargin = 15.0;        ///< [m] route.png margin around the drive
-
-        double wrap(double angle)
-        {
-            return std::atan2(std::sin(angle), std::cos(angle));
-        }
 
         double milliseconds(Clock::time_point from, Clock::time_point to)
         {
@@ -134,13 +128,6 @@ namespace trav::app
             std::size_t index_ = 0;
         };
 
-        void requireEmptyOutput(const std::string &out)
-        {
-            std::error_code error;
-            if (fs::exists(out, error) && !(fs::is_directory(out, error) && fs::is_empty(out, error)))
-                throw InputError(out + ": output folder exists and is not empty (choose another)");
-        }
-
         /// The world's ground truth around the drive as a map: traversable p = 1, non-traversable lethal,
         /// outside the world unobserved.
         TraversabilityMap groundTruthMap(const sim::World &world, Eigen::Vector2d low, Eigen::Vector2d high)
@@ -228,8 +215,8 @@ namespace trav::app
 
     void PathFollower::updateNearest(const Eigen::Vector2d &p)
     {
-        // Forward from the last nearest point while the distance does not grow by more than a metre of
-        // arc (the path may pass near itself later: do not jump there).
+        // Forward from the last nearest point, at most 5 m of arc (the path may pass near itself later: do not
+        // jump there).
         double best = std::hypot(path_[nearest_].x - p.x(), path_[nearest_].y - p.y());
         std::size_t best_index = nearest_;
         for (std::size_t i = nearest_ + 1; i < path_.size() && s_[i] <= s_[nearest_] + 5.0; ++i)
@@ -256,7 +243,7 @@ namespace trav::app
             const std::size_t a = indexAt(start + u);
             const std::size_t b = indexAt(start + u + 1.0);
             if (b > a && s_[b] - s_[a] > 0.25)
-                largest = std::max(largest, std::abs(wrap(path_[b].yaw - path_[a].yaw)) / (s_[b] - s_[a]));
+                largest = std::max(largest, std::abs(curves::wrapAngle(path_[b].yaw - path_[a].yaw)) / (s_[b] - s_[a]));
         }
         return largest;
     }
@@ -283,7 +270,7 @@ namespace trav::app
                 target = {end.x + beyond * std::cos(end.yaw), end.y + beyond * std::sin(end.yaw)};
             }
             const Eigen::Vector2d to_target = target - state.rear_axle;
-            const double alpha = wrap(std::atan2(to_target.y(), to_target.x()) - state.yaw);
+            const double alpha = curves::wrapAngle(std::atan2(to_target.y(), to_target.x()) - state.yaw);
             const double wanted = std::atan(2.0 * wheelbase * std::sin(alpha) / std::max(to_target.norm(), 1e-6));
             const double limited = std::clamp(wanted, -vehicle_.max_steering, vehicle_.max_steering);
             const double max_change = vehicle_.max_steering_rate * dt;
@@ -299,7 +286,7 @@ namespace trav::app
         state.speed = std::max(0.0, state.speed + std::clamp(change, -braking_ * dt, vehicle_.max_acceleration * dt));
         const double moved = state.speed * dt;
         state.rear_axle += moved * Eigen::Vector2d(std::cos(state.yaw), std::sin(state.yaw));
-        state.yaw = wrap(state.yaw + moved * std::tan(state.steering) / wheelbase);
+        state.yaw = curves::wrapAngle(state.yaw + moved * std::tan(state.steering) / wheelbase);
         return moved;
     }
 
@@ -411,7 +398,7 @@ namespace trav::app
     ClosedLoopSummary runClosedLoopDrive(const ClosedLoopOptions &options, const ClosedLoopProgressCallback &progress)
     {
         throwIfInvalid(options, "trav drive");
-        requireEmptyOutput(options.out);
+        requireEmptyOrAbsent(options.out);
 
         sim::SimulationOptions simulation = options.simulation;
         simulation.scenario = options.scenario;
@@ -459,12 +446,7 @@ namespace trav::app
         learning::InferenceOptions inference;
         inference.device = options.device;
         learning::TraversabilityModel model = learning::TraversabilityModel::load(options.model, inference);
-        online::CostLayerOptions layer_options = options.layer;
-        layer_options.bev.rows = model.config().bev_rows;
-        layer_options.bev.cols = model.config().bev_cols;
-        layer_options.bev.resolution = model.config().resolution;
-        if (!options.calibration.empty())
-            layer_options.calibration = eval::loadCalibration(options.calibration);
+        const online::CostLayerOptions layer_options = layerOptionsFor(options.layer, model, options.calibration);
         std::string bank_path = options.bank;
         if (bank_path.empty() && options.warm_start && options.mode == online::PrototypeMode::Adaptive &&
             fs::exists(fs::path(options.model) / "prototypes.json"))

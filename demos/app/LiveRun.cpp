@@ -1,5 +1,7 @@
 #include "LiveRun.h"
 
+#include "CliSupport.h"
+
 #include "MapRendering.h"
 #include "PlanningJob.h"
 
@@ -33,9 +35,8 @@ namespace trav::app
 
         void prepareOutput(const std::string &out)
         {
+            requireEmptyOrAbsent(out);
             std::error_code error;
-            if (fs::exists(out, error) && !(fs::is_directory(out, error) && fs::is_empty(out, error)))
-                throw InputError(out + ": output folder exists and is not empty (choose another)");
             fs::create_directories(fs::path(out) / "traversability", error);
             fs::create_directories(fs::path(out) / "cost", error);
             if (error)
@@ -156,6 +157,18 @@ namespace trav::app
         return planning.validate();
     }
 
+    online::CostLayerOptions layerOptionsFor(const online::CostLayerOptions &layer,
+                                             const learning::TraversabilityModel &model, const std::string &calibration)
+    {
+        online::CostLayerOptions options = layer;
+        options.bev.rows = model.config().bev_rows;
+        options.bev.cols = model.config().bev_cols;
+        options.bev.resolution = model.config().resolution;
+        if (!calibration.empty())
+            options.calibration = eval::loadCalibration(calibration);
+        return options;
+    }
+
     LiveRunSummary runLiveDrive(const LiveRunOptions &options, const FrameDone &progress)
     {
         throwIfInvalid(options, "trav run");
@@ -165,12 +178,7 @@ namespace trav::app
         learning::InferenceOptions inference;
         inference.device = options.device;
         learning::TraversabilityModel model = learning::TraversabilityModel::load(options.model, inference);
-        online::CostLayerOptions layer_options = options.layer;
-        layer_options.bev.rows = model.config().bev_rows;
-        layer_options.bev.cols = model.config().bev_cols;
-        layer_options.bev.resolution = model.config().resolution;
-        if (!options.calibration.empty())
-            layer_options.calibration = eval::loadCalibration(options.calibration);
+        const online::CostLayerOptions layer_options = layerOptionsFor(options.layer, model, options.calibration);
         online::PrototypeBank bank = initialPrototypeBank(options.model, options.bank, options.mode,
                                                           options.layer.prototypes, model.config().feature_dim);
         prepareOutput(options.out);

@@ -82,6 +82,11 @@ namespace trav::app
     /// \brief The prototype bank a live run starts from: `bank_path` when given, else a fresh queue (Adaptive)
     /// or `<model>/prototypes.json` (Fixed: the training set's). \throws InputError when the file is missing
     /// or its dimension is not the model's `dimension`.
+    /// \brief `layer` with the BEV geometry of `model` and, when `calibration` names a file, its calibration.
+    /// \throws InputError naming the calibration file when it does not read.
+    online::CostLayerOptions layerOptionsFor(const online::CostLayerOptions &layer,
+                                             const learning::TraversabilityModel &model, const std::string &calibration);
+
     online::PrototypeBank initialPrototypeBank(const std::string &model, const std::string &bank_path,
                                                online::PrototypeMode mode, online::PrototypeBankOptions bank_options,
                                                int dimension);

@@ -1,5 +1,7 @@
 #include "OfflinePrediction.h"
 
+#include "CliSupport.h"
+
 #include "trav/core/Error.h"
 #include "trav/eval/PredictionImage.h"
 #include "trav/io/AtomicFile.h"
@@ -112,9 +114,8 @@ namespace trav::app
         const learning::BevDataset dataset({options.data}, read);
         constexpr int kObservedChannel = 7;
 
+        requireEmptyOrAbsent(options.out);
         std::error_code error;
-        if (fs::exists(options.out, error) && !(fs::is_directory(options.out, error) && fs::is_empty(options.out, error)))
-            throw InputError(options.out + ": output folder exists and is not empty (choose another)");
         fs::create_directories(fs::path(options.out) / "traversability", error);
         if (error)
             throw InputError(options.out + ": cannot create the output folder: " + error.message());

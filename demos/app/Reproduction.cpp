@@ -1,5 +1,7 @@
 #include "Reproduction.h"
 
+#include "CliSupport.h"
+
 #include "LiveRun.h"
 #include "MapRendering.h"
 #include "OfflinePrediction.h"
@@ -91,11 +93,6 @@ namespace trav::app
             return c;
         }
 
-        std::string quoted(const fs::path &path)
-        {
-            return path.string();
-        }
-
         /// The output folder, the commands that reproduce each step, and the rows.
         class Reproduction
         {
@@ -156,7 +153,7 @@ namespace trav::app
             sim::simulateDrive(o, folder.string());
             std::ostringstream command;
             command << "trav simulate --scenario " << sim::toString(scenario) << " --seed " << seed << " --frames "
-                    << frames << " --lidar-rate " << scale_.lidar_rate_hz << " --out " << quoted(folder);
+                    << frames << " --lidar-rate " << scale_.lidar_rate_hz << " --out " << folder.string();
             commands_.push_back(command.str());
         }
 
@@ -164,7 +161,7 @@ namespace trav::app
         {
             step("BEV + labels of " + drive_folder.filename().string());
             dataset::buildDataset(drive::Drive::open(drive_folder.string()), out.string());
-            commands_.push_back("trav bev --drive " + quoted(drive_folder) + " --out " + quoted(out));
+            commands_.push_back("trav bev --drive " + drive_folder.string() + " --out " + out.string());
         }
 
         fs::path Reproduction::train(const learning::TrainingConfig &config, const fs::path &data, const std::string &name)
@@ -188,8 +185,8 @@ namespace trav::app
                     prototypes.prototypes = 1;  // V-STRONG: the mean trajectory feature
                 online::trainingPrototypes(out.string(), {data.string()}, prototypes).save((out / "prototypes.json").string());
             }
-            commands_.push_back("trav train --data " + quoted(data) + " --config " + quoted(config_file) + " --out " +
-                                quoted(out));
+            commands_.push_back("trav train --data " + data.string() + " --config " + config_file.string() + " --out " +
+                                out.string());
             return out;
         }
 
@@ -237,7 +234,7 @@ namespace trav::app
             scoring.method = method;
             const eval::DriveEvaluation evaluation = eval::scoreDrive(drive_folder.string(), prediction.string(), scoring);
             eval::writeEvaluation(evaluation, (prediction / "eval").string());
-            commands_.push_back("trav eval --drive " + quoted(drive_folder) + " --pred " + quoted(prediction));
+            commands_.push_back("trav eval --drive " + drive_folder.string() + " --pred " + prediction.string());
             const eval::BinaryMetrics &m = evaluation.metrics;
             ReproductionRow row;
             row.table = table;
@@ -505,12 +502,8 @@ namespace trav::app
     ReproductionSummary runReproduction(const ReproductionOptions &options, const ReproductionProgress &progress)
     {
         throwIfInvalid(options, "trav reproduce");
-        std::error_code error;
-        if (fs::exists(options.out, error) && !(fs::is_directory(options.out, error) && fs::is_empty(options.out, error)))
-            throw InputError(options.out + ": output folder exists and is not empty (choose another)");
-        fs::create_directories(options.out, error);
-        if (error)
-            throw InputError(options.out + ": cannot create the output folder: " + error.message());
+        requireEmptyOrAbsent(options.out);
+        createDirectories(options.out);
         return Reproduction(options, progress).run();
     }
 }  // namespace trav::app
