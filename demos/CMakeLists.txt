@@ -34,7 +34,7 @@ if(TARGET trav_online)
   # trav train, trav run: the network (TRAV_BUILD_LEARNING, LibTorch) and the live cost layer.
   target_sources(trav_app PRIVATE app/LiveRun.cpp app/ClosedLoopDrive.cpp app/OfflinePrediction.cpp
     app/Reproduction.cpp)
-  target_link_libraries(trav_app PUBLIC trav_online trav_learning trav_eval PRIVATE ${TRAV_YAML_TARGET})
+  target_link_libraries(trav_app PUBLIC trav_online trav_learning trav_eval)
   target_compile_definitions(trav_app PUBLIC TRAV_HAVE_LEARNING)
   target_sources(trav PRIVATE trav/TrainCommand.cpp trav/RunCommand.cpp trav/DriveCommand.cpp
     trav/PredictCommand.cpp trav/ReproduceCommand.cpp)

@@ -17,7 +17,6 @@
 #include <ATen/Parallel.h>
 #include <nlohmann/json.hpp>
 #include <opencv2/core.hpp>
-#include <yaml-cpp/yaml.h>
 
 #include <chrono>
 #include <filesystem>
@@ -29,23 +28,12 @@ namespace trav::app
 
     namespace
     {
-        /// training.yaml's training.method, "trav" when absent (models trained before the baselines existed).
+        /// The method the model was trained with (its training.yaml, written by the trainer); "trav" for a model
+        /// folder without one.
         std::string trainedMethod(const std::string &model_dir)
         {
             const fs::path file = fs::path(model_dir) / "training.yaml";
-            if (!fs::is_regular_file(file))
-                return "trav";
-            try
-            {
-                const YAML::Node root = YAML::LoadFile(file.string());
-                if (root["training"] && root["training"]["method"])
-                    return root["training"]["method"].as<std::string>();
-            }
-            catch (const YAML::Exception &e)
-            {
-                throw InputError(file.string() + ": malformed YAML (" + e.what() + ")");
-            }
-            return "trav";
+            return fs::is_regular_file(file) ? learning::toString(learning::loadTrainingConfig(file.string()).method) : "trav";
         }
 
         cv::Mat toMat(const at::Tensor &plane)

@@ -99,7 +99,7 @@ namespace trav::learning
                 EXPECT_EQ(it->second, o[k]) << "one label per region";
                 (o[k] == kLabelTraversable ? positives : negatives) += 1;
             }
-        EXPECT_GT(positives, 20 * 1);   // more than the track: whole regions
+        EXPECT_GT(positives, 20);  // more than the 20 track cells: whole regions
         EXPECT_GT(negatives, kSize * (kSize - kBlank) / 2 - 1);
 
         // One region covering everything coloured: a single track cell makes all of it positive.
