@@ -74,6 +74,9 @@ namespace trav::app
             ->capture_default_str();
         command->add_option("--momentum", cli->options.layer.prototypes.momentum, "momentum of a prototype's update")
             ->capture_default_str();
+        command->add_option("--wheel-margin", cli->options.layer.wheel_sample_margin,
+                            "wheel cells feed the queue only where the BEV is observed this far all around [m]")
+            ->capture_default_str();
         command->add_option("--calibration", cli->options.calibration,
                             "apply this calibration of T (trav calibrate's calibration.json)");
         command->add_option("--device", cli->options.device, "cpu, cuda or cuda:N")->capture_default_str();

@@ -8,6 +8,7 @@
 
 #include <ATen/ATen.h>
 #include <c10/core/InferenceMode.h>
+#include <opencv2/imgproc.hpp>
 
 #include <algorithm>
 #include <chrono>
@@ -78,6 +79,8 @@ namespace trav::online
             return problem;
         if (std::string problem = wheels.validate(); !problem.empty())
             return "wheels." + problem;
+        if (!(wheel_sample_margin >= 0.0 && std::isfinite(wheel_sample_margin)))
+            return "wheel_sample_margin: must be a finite value >= 0 [m] (got " + std::to_string(wheel_sample_margin) + ")";
         if (max_wheel_samples == 0)
             return "max_wheel_samples: must be > 0";
         if (std::string problem = obstacles.validate(); !problem.empty())
@@ -132,6 +135,19 @@ namespace trav::online
         const auto dropped = keep - history_stamps_.begin();
         history_stamps_.erase(history_stamps_.begin(), keep);
         history_poses_.erase(history_poses_.begin(), history_poses_.begin() + dropped);
+    }
+
+    cv::Mat TraversabilityCostLayer::sampleableGround(const cv::Mat &observed) const
+    {
+        const int margin = static_cast<int>(std::floor(options_.wheel_sample_margin / options_.bev.resolution + 1e-9));
+        if (margin == 0)
+            return observed;
+        // A cell within `margin` of an unobserved one (or of the BEV's edge) is left out.
+        cv::Mat inner;
+        const int size = 2 * margin + 1;
+        cv::erode(observed, inner, cv::Mat::ones(size, size, CV_8UC1), cv::Point(-1, -1), 1, cv::BORDER_CONSTANT,
+                  cv::Scalar(0));
+        return inner;
     }
 
     at::Tensor TraversabilityCostLayer::sampleWheelFeatures(const at::Tensor &pixels, const cv::Mat &wheel_cells)
@@ -205,7 +221,7 @@ namespace trav::online
         {
             rememberPose(frame.stamp, *frame.T_odom_vehicle);
             const drive::PoseTrack past(history_stamps_, history_poses_);
-            result.wheel_cells = wheels_.label(past, frame.stamp, image.observed).traversable;
+            result.wheel_cells = wheels_.label(past, frame.stamp, sampleableGround(image.observed)).traversable;
             if (cv::countNonZero(result.wheel_cells) > 0)
                 result.update = bank_.observe(sampleWheelFeatures(pixels, result.wheel_cells));
         }

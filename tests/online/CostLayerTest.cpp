@@ -138,6 +138,61 @@ namespace trav::online
             CostLayerOptions bad = options();
             bad.mapping.zero_at = 1.0;
             EXPECT_NE(bad.validate().find("mapping"), std::string::npos);
+            bad = options();
+            bad.wheel_sample_margin = -0.2;
+            EXPECT_NE(bad.validate().find("wheel_sample_margin"), std::string::npos);
+        }
+
+        /// Wheel-track cells the layer sampled over the whole drive, and whether each had its
+        /// (2 margin + 1)^2 neighbourhood observed, inside the BEV.
+        struct WheelSampling
+        {
+            int cells = 0;
+            int without_observed_neighbourhood = 0;
+        };
+
+        WheelSampling wheelSampling(const drive::Drive &drive, const std::string &model, CostLayerOptions options,
+                                    int margin_cells)
+        {
+            TraversabilityCostLayer costs(drive.spec(), learning::TraversabilityModel::load(model), options, PrototypeBank(8));
+            WheelSampling sampling;
+            for (const drive::Frame &frame : drive.frames())
+            {
+                const CostLayerFrame result = costs.update(liveFrameFromDrive(drive, frame));
+                for (int row = 0; row < result.wheel_cells.rows; ++row)
+                    for (int col = 0; col < result.wheel_cells.cols; ++col)
+                    {
+                        if (result.wheel_cells.at<std::uint8_t>(row, col) == 0)
+                            continue;
+                        ++sampling.cells;
+                        const cv::Rect window(col - margin_cells, row - margin_cells, 2 * margin_cells + 1,
+                                              2 * margin_cells + 1);
+                        const bool inside = (window & cv::Rect(0, 0, kCells, kCells)) == window;
+                        if (!inside || cv::countNonZero(result.observed(window)) != window.area())
+                            ++sampling.without_observed_neighbourhood;
+                    }
+            }
+            return sampling;
+        }
+
+        // The queue learns only from wheel cells observed 0.4 m (2 cells) all around: the rule holds for every
+        // sampled cell, and on this drive it leaves out some cells that the tracks alone would give.
+        TEST_F(CostLayerTest, WheelSamplesComeOnlyFromGroundObservedAllAround)
+        {
+            const drive::Drive drive = drive::Drive::open(file("drive"));
+            CostLayerOptions with_margin = options();
+            with_margin.obstacle_override = false;
+            with_margin.wheel_sample_margin = 0.4;  // 2 cells of 0.2 m
+            CostLayerOptions without_margin = with_margin;
+            without_margin.wheel_sample_margin = 0.0;
+            const WheelSampling kept = wheelSampling(drive, file("model"), with_margin, 2);
+            const WheelSampling all = wheelSampling(drive, file("model"), without_margin, 2);
+            std::cout << "wheel cells sampled over the drive: " << kept.cells << " with the margin, " << all.cells
+                      << " without (" << all.without_observed_neighbourhood << " of them near unobserved cells)\n";
+            EXPECT_GT(kept.cells, 0);
+            EXPECT_EQ(kept.without_observed_neighbourhood, 0);
+            EXPECT_GT(all.without_observed_neighbourhood, 0);
+            EXPECT_EQ(kept.cells, all.cells - all.without_observed_neighbourhood);
         }
 
         TEST(SimilarityMapping, IsMonotoneAndClamped)

@@ -1,8 +1,8 @@
 // Learning and online adaptation end to end on a generated drive (the method paper, sections III-C and III-D):
 // a tiny network trained for a few hundred steps on the BEVs and self-supervised labels of a simulated drive
 // separates the held-out frames' traversable from non-traversable labelled pixels; on the same world's
-// material switch (snow road -> asphalt road) prototypes adapted while driving learn the new surface, and the
-// AUROC of adaptive and fixed prototypes against ground truth after the switch is measured.
+// material switch (snow road -> asphalt road) prototypes adapted while driving learn the new surface and score
+// a higher AUROC against ground truth after the switch than fixed ones.
 //
 // One process runs every test here (the suite trains once; see CMakeLists.txt).
 #include "trav/bev/BevFiles.h"
@@ -208,9 +208,10 @@ namespace trav::online
 
         // Issue "online prototype adaptation": after the switch, the adaptive queue (starting from the same
         // training-set prototypes as fixed, and learning from the wheels) scores the newly driven surface higher
-        // than the fixed one does, and both still rank the ground truth well. Whether adaptation also wins on
-        // AUROC over the whole BEV is measured and printed, not asserted: on this drive it does not (see
-        // docs/BENCHMARKS.md, "Online adaptation").
+        // than the fixed one does, and ranks the ground truth of the whole observed BEV better (a higher AUROC).
+        // The margin is small on this drive (0.846 against 0.844; docs/BENCHMARKS.md, "Online adaptation"): it
+        // needs the wheel samples to come from ground observed all around (CostLayerOptions::wheel_sample_margin;
+        // without it the adaptive AUROC was 0.823).
         TEST_F(GeneratedDriveLearning, AdaptivePrototypesLearnTheSurfaceAfterTheMaterialSwitch)
         {
             ASSERT_FALSE(training().diverged) << training().message;
@@ -236,6 +237,7 @@ namespace trav::online
             std::cout << "mean T under the wheels on asphalt: fixed " << fixed_score.wheel_traversability << ", adaptive "
                       << adaptive_score.wheel_traversability << "\n";
             EXPECT_GT(adaptive_score.wheel_traversability, fixed_score.wheel_traversability);
+            EXPECT_GT(adaptive_score.after_switch.auroc, fixed_score.after_switch.auroc);
             EXPECT_GE(fixed_score.after_switch.auroc, 0.75);
             EXPECT_GE(adaptive_score.after_switch.auroc, 0.75);
         }

@@ -58,6 +58,12 @@ namespace trav::online
         /// seeded), > 0: bounds the per-frame cost.
         std::size_t max_wheel_samples = 256;
         unsigned seed = 1;  ///< for the subset above
+        /// \brief Wheel-track cells feed the queue only where the BEV is observed this far all around them [m],
+        /// >= 0 (floored to whole cells). The network's features near the edge of the observed region mix in the
+        /// zero input of unobserved cells, so samples there open prototypes of "half-seen ground" that then score
+        /// sparsely seen vegetation as traversable (measured on the material-switch drive, docs/BENCHMARKS.md,
+        /// "Online adaptation": mean T of tall grass after the switch 0.64 with 0, 0.19 with 0.4 m).
+        double wheel_sample_margin = 0.4;
         /// \brief Sure LiDAR obstacles of the current frame override T to 0 (and mark the map lethal).
         bool obstacle_override = true;
         /// \brief Run the obstacle detector on its own thread while the BEV, the network and the queue run on
@@ -147,6 +153,8 @@ namespace trav::online
         }
 
     private:
+        /// \brief `observed` without the cells within options_.wheel_sample_margin of an unobserved cell.
+        cv::Mat sampleableGround(const cv::Mat &observed) const;
         at::Tensor sampleWheelFeatures(const at::Tensor &pixels, const cv::Mat &wheel_cells);
         void rememberPose(double stamp, const Eigen::Isometry3d &T_odom_vehicle);
 
