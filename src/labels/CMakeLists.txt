@@ -12,6 +12,7 @@ add_library(trav_labels
   GroundSurface.cpp
   ObstacleDetector.cpp
   ObstacleFootprint.cpp
+  TrackedDirections.cpp
   LabelGenerator.cpp
   LabelPrecision.cpp
 )

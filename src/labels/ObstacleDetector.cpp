@@ -1,6 +1,7 @@
 #include "trav/labels/ObstacleDetector.h"
 
 #include "ObstacleFootprint.h"
+#include "TrackedDirections.h"
 
 #include "trav/core/Error.h"
 
@@ -204,9 +205,11 @@ namespace trav::labels
                 return passed;
             const octomap::KeySet endpoints = voxelsOf(points, T_odom_vehicle, tree);
             const octomap::point3d origin = toOctomap(T_odom_vehicle * origin_vehicle);
+            const detail::TrackedDirections directions(ever_hit, tree, origin);
             octomap::KeyRay ray;
             for (const octomap::OcTreeKey &end : endpoints)
-                if (tree.computeRayKeys(origin, tree.keyToCoord(end), ray))
+                if (const octomap::point3d end_point = tree.keyToCoord(end);
+                    directions.mayPass(end_point) && tree.computeRayKeys(origin, end_point, ray))
                     for (const octomap::OcTreeKey &key : ray)
                         if (ever_hit.count(key) && !occupied.count(key) && !endpoints.count(key))
                             passed.insert(key);

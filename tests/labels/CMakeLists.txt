@@ -5,6 +5,7 @@ set(TRAV_LABELS_TEST_SOURCES
   WheelTrackLabellerTest.cpp
   GroundSurfaceTest.cpp
   ObstacleDetectorTest.cpp
+  TrackedDirectionsTest.cpp
   LabelGeneratorTest.cpp
   LabelPrecisionTest.cpp
   RealDataLabelsTest.cpp)
@@ -14,3 +15,8 @@ if(TARGET trav_sim)
   list(APPEND TRAV_LABELS_TEST_LIBS trav::sim)
 endif()
 trav_add_test(trav_labels_tests SOURCES ${TRAV_LABELS_TEST_SOURCES} LIBS ${TRAV_LABELS_TEST_LIBS})
+# TrackedDirectionsTest exercises a private helper of the library (and OctoMap, which it hides).
+find_package(octomap REQUIRED)
+target_include_directories(trav_labels_tests PRIVATE ${PROJECT_SOURCE_DIR}/src/labels)
+target_include_directories(trav_labels_tests SYSTEM PRIVATE ${OCTOMAP_INCLUDE_DIRS})
+target_link_libraries(trav_labels_tests PRIVATE ${OCTOMAP_LIBRARIES})
