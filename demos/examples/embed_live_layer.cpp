@@ -5,6 +5,7 @@
 // Usage: trav_embed_live_example DRIVE_FOLDER MODEL_FOLDER GOAL_X GOAL_Y   (goal in the odom frame [m])
 #include <trav/drive/Drive.h>
 #include <trav/learning/TraversabilityModel.h>
+#include <trav/online/AllocatorTuning.h>
 #include <trav/online/TraversabilityCostLayer.h>
 #include <trav/planners/HybridAStar.h>
 #include <trav/plugin/TraversabilitySetup.h>
@@ -29,6 +30,7 @@ int main(int argc, char **argv)
         return std::cerr << "usage: trav_embed_live_example DRIVE_FOLDER MODEL_FOLDER GOAL_X GOAL_Y\n", 2;
     const Eigen::Vector2d goal(std::atof(argv[3]), std::atof(argv[4]));
     ompl::msg::setLogLevel(ompl::msg::LOG_NONE);  // this program reports every replan itself
+    trav::online::keepFreedMemoryForReuse();       // the network's buffers, every frame: no page faults
     try
     {
         const trav::drive::Drive drive = trav::drive::Drive::open(argv[1]);

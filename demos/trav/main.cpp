@@ -4,6 +4,10 @@
 
 #include "trav/core/Error.h"
 
+#ifdef TRAV_HAVE_LEARNING
+#include "trav/online/AllocatorTuning.h"
+#endif
+
 #include <ompl/util/Console.h>
 
 #include <iostream>
@@ -39,6 +43,9 @@ int main(int argc, char **argv)
         return code == 0 ? 0 : trav::app::kExitBadInput;
     }
     ompl::msg::setLogLevel(ompl::msg::LOG_WARN);
+#ifdef TRAV_HAVE_LEARNING
+    trav::online::keepFreedMemoryForReuse();  // the network's buffers, every frame: no page faults
+#endif
     try
     {
         return run();

@@ -13,3 +13,9 @@ if(TARGET trav_learning)
   target_link_libraries(trav_learning_benchmark PRIVATE trav_learning trav_warnings opencv_core opencv_imgcodecs)
   target_include_directories(trav_learning_benchmark PRIVATE ${PROJECT_SOURCE_DIR}/tests)
 endif()
+
+# trav::online: prototype similarity over a whole BEV and the per-frame CRP update (Google Benchmark).
+if(TARGET trav_online)
+  add_executable(trav_online_benchmarks OnlineBenchmarks.cpp)
+  target_link_libraries(trav_online_benchmarks PRIVATE trav_online benchmark::benchmark trav_warnings)
+endif()

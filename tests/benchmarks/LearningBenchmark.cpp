@@ -57,6 +57,7 @@ namespace
     {
         NetworkConfig config;
         config.backbone = backbone;
+        config.base_width = 64;  // the standard ResNet widths (the paper's), as in the numbers recorded so far
         config.feature_dim = feature_dim;
         const at::Tensor bev = at::rand({1, 3, 300, 300});
         const std::string name = toString(backbone) + " D=" + std::to_string(feature_dim);
@@ -104,6 +105,7 @@ namespace
         const std::string out = trav::learning::test::freshDir("bench_out");
         TrainingConfig config;
         config.network.backbone = backbone;
+        config.network.base_width = 64;  // as in the numbers recorded so far
         config.epochs = 1;
         config.max_steps_per_epoch = steps;
         config.train_fraction = 0.6;

@@ -48,9 +48,11 @@ namespace trav::learning
         /// after 120, and D's inference cost (the last 1 x 1 convolution) was below the noise; 16 keeps room
         /// for the several surface types of real drives. Re-measure on real data.
         int feature_dim = 16;
-        /// \brief Channels of the encoder's first stage (>= 4; 64 for a standard ResNet); the stages have
-        /// 1, 2, 4, 8 times this. Small values make the tiny networks of the tests.
-        int base_width = 64;
+        /// \brief Channels of the encoder's first stage (>= 4); the stages have 1, 2, 4, 8 times this. 32 by
+        /// measurement: the live loop then runs at >= 10 Hz at p95 on a 2-core CPU (docs/BENCHMARKS.md, "The
+        /// live loop"); 64 is a standard ResNet, the paper's (configs/paper.yaml). Small values make the tiny
+        /// networks of the tests.
+        int base_width = 32;
         int bev_rows = 300;        ///< BEV rows the model was trained on (image up = vehicle forward), > 0
         int bev_cols = 300;        ///< BEV columns, > 0
         double resolution = 0.2;   ///< BEV cell edge [m], > 0
