@@ -253,18 +253,20 @@ namespace trav::online
         if (empty())
             throw InputError("prototype bank: no prototype yet (nothing has been driven over)");
         const at::Tensor bank_t = prototypes().to(features.device(), features.scalar_type()).t().contiguous();
-        // In row chunks: one [N, K] product of a whole BEV is a fresh 36 MB allocation each frame, and its
-        // page faults cost ~15x the arithmetic on a CPU (measured: 100 ms vs 7 ms for 90,000 x 32 x 100).
+        // max_k cos(f, v_k) = max_k (f . v_k) / |f| (the v_k are unit): the products of the raw features, the
+        // norms divided out once per pixel. In row chunks: one [N, K] product of a whole BEV is a fresh 36 MB
+        // allocation each frame, and its page faults cost ~15x the arithmetic on a CPU (measured: 100 ms vs 7 ms
+        // for 90,000 x 32 x 100).
         constexpr std::int64_t kChunkRows = 4096;
         const std::int64_t rows = features.size(0);
         at::Tensor best = at::empty({rows}, features.options());
         for (std::int64_t start = 0; start < rows; start += kChunkRows)
         {
             const at::Tensor chunk = features.narrow(0, start, std::min(kChunkRows, rows - start));
-            const at::Tensor unit = chunk / chunk.norm(2, {1}, true).clamp_min(1e-12);
-            best.narrow(0, start, chunk.size(0)).copy_(at::mm(unit, bank_t).amax(1));
+            at::Tensor out = best.narrow(0, start, chunk.size(0));
+            at::amax_out(out, at::mm(chunk, bank_t), {1});
         }
-        return best;
+        return best.div_(features.norm(2, {1}).clamp_min_(1e-12));
     }
 
     at::Tensor PrototypeBank::prototypes() const

@@ -27,6 +27,7 @@ namespace
     {
         trav::online::PrototypeBankOptions options;
         options.new_prototype_similarity = -0.99;
+        options.capacity = static_cast<int>(prototypes);
         return PrototypeBank(unitRows(prototypes, dimension, 1), options);
     }
 
