@@ -3,7 +3,7 @@ if(NOT TARGET trav_online)
   return()
 endif()
 trav_add_test(trav_online_tests
-  SOURCES PrototypeBankTest.cpp OdomMapProjectionTest.cpp CostLayerTest.cpp
+  SOURCES PrototypeBankTest.cpp OdomMapProjectionTest.cpp CostLayerTest.cpp AllocatorTuningTest.cpp
   LIBS trav::online trav::plugin trav::sim)
 
 # Training and adaptation on generated drives: one process for the whole suite, which trains once
