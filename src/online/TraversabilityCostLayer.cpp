@@ -79,8 +79,9 @@ namespace trav::online
             return problem;
         if (std::string problem = wheels.validate(); !problem.empty())
             return "wheels." + problem;
-        if (!(wheel_sample_margin >= 0.0 && std::isfinite(wheel_sample_margin)))
-            return "wheel_sample_margin: must be a finite value >= 0 [m] (got " + std::to_string(wheel_sample_margin) + ")";
+        if (!(wheel_sample_margin >= 0.0 && wheel_sample_margin <= bev.rows * bev.resolution))
+            return "wheel_sample_margin: must be in [0, the BEV's extent " + std::to_string(bev.rows * bev.resolution) +
+                   "] [m] (got " + std::to_string(wheel_sample_margin) + ")";
         if (max_wheel_samples == 0)
             return "max_wheel_samples: must be > 0";
         if (std::string problem = obstacles.validate(); !problem.empty())

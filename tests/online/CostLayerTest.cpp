@@ -13,6 +13,7 @@
 #include <gtest/gtest.h>
 #include <torch/torch.h>
 
+#include <cmath>
 #include <cstdlib>
 #include <memory>
 
@@ -140,6 +141,10 @@ namespace trav::online
             EXPECT_NE(bad.validate().find("mapping"), std::string::npos);
             bad = options();
             bad.wheel_sample_margin = -0.2;
+            EXPECT_NE(bad.validate().find("wheel_sample_margin"), std::string::npos);
+            bad.wheel_sample_margin = 1e12;  // beyond the BEV
+            EXPECT_NE(bad.validate().find("wheel_sample_margin"), std::string::npos);
+            bad.wheel_sample_margin = std::nan("");
             EXPECT_NE(bad.validate().find("wheel_sample_margin"), std::string::npos);
         }
 
