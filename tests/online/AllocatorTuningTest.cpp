@@ -6,13 +6,23 @@
 
 #include <cstdlib>
 
+#if defined(__SANITIZE_ADDRESS__) || defined(__SANITIZE_THREAD__)
+#define SANITIZER_ALLOCATOR 1
+#elif defined(__has_feature)
+#if __has_feature(address_sanitizer) || __has_feature(thread_sanitizer)
+#define SANITIZER_ALLOCATOR 1
+#endif
+#endif
+
 namespace trav::online
 {
     namespace
     {
         TEST(AllocatorTuning, AppliesUnderGlibc)
         {
-#if defined(__GLIBC__)
+#if defined(SANITIZER_ALLOCATOR)
+            EXPECT_FALSE(keepFreedMemoryForReuse());  // the sanitizer's allocator ignores mallopt
+#elif defined(__GLIBC__)
             EXPECT_TRUE(keepFreedMemoryForReuse());
             void *block = std::malloc(20u << 20);  // a network-sized buffer still allocates and frees
             ASSERT_NE(block, nullptr);

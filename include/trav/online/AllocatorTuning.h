@@ -15,6 +15,7 @@ namespace trav::online
     ///
     /// It changes the whole process (like at::set_num_threads), so the application calls it once at start-up
     /// (`trav` does, as does demos/examples/embed_live_layer.cpp); the library never does on its own.
-    /// \return true when applied, false where the C library is not glibc (nothing changed).
+    /// \return true when applied, false where the C library is not glibc or a sanitizer's allocator replaces it
+    /// (nothing changed).
     bool keepFreedMemoryForReuse();
 }  // namespace trav::online
