@@ -62,7 +62,8 @@ namespace trav::online
         /// >= 0 (floored to whole cells). The network's features near the edge of the observed region mix in the
         /// zero input of unobserved cells, so samples there open prototypes of "half-seen ground" that then score
         /// sparsely seen vegetation as traversable (measured on the material-switch drive, docs/BENCHMARKS.md,
-        /// "Online adaptation": mean T of tall grass after the switch 0.64 with no margin, 0.21 / 0.18 with 0.2 / 0.6 m).
+        /// "Online adaptation": mean T of tall grass after the switch 0.64 with no margin, 0.21 / 0.18 with
+        /// 0.2 / 0.6 m).
         double wheel_sample_margin = 0.4;
         /// \brief Sure LiDAR obstacles of the current frame override T to 0 (and mark the map lethal).
         bool obstacle_override = true;
