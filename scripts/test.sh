@@ -35,12 +35,12 @@ if [ "$QUICK" -eq 0 ]; then
   # baselines, cost layer, CLI) has its own suite here.
   build_and_test asan-ubsan "" -DCMAKE_BUILD_TYPE=RelWithDebInfo -DTRAV_SANITIZE=ON \
     -DTRAV_BUILD_BENCHMARKS=OFF -DTRAV_INSTALL_TEST=OFF -DTRAV_SLOW_TESTS=OFF
-  export TSAN_OPTIONS=halt_on_error=1:second_deadlock_stack=1
-  # The threaded code: the cost layer's snapshots under concurrent publish and solve, planners on threads.
-  # Perception and learning stay out: PCL's OpenNI2 trips TSan when merely loaded, and LibTorch's OpenMP
-  # runtime is not TSan-instrumented (the live cost layer only publishes through plugin::CostLayer).
-  build_and_test tsan "Concurrent|Thread|CostLayer" -DCMAKE_BUILD_TYPE=RelWithDebInfo -DTRAV_TSAN=ON \
-    -DTRAV_BUILD_BENCHMARKS=OFF -DTRAV_BUILD_DEMOS=OFF -DTRAV_INSTALL_TEST=OFF -DTRAV_BUILD_PERCEPTION=OFF \
-    -DTRAV_BUILD_LEARNING=OFF "-DTRAV_TEST_DIRS=core;curves;plugin;planners"
+  export TSAN_OPTIONS="halt_on_error=1:second_deadlock_stack=1:suppressions=$ROOT/tests/tsan.supp"
+  # The threaded code: the cost layer's snapshots under concurrent publish and solve, planners on threads, and
+  # the live layer updating on its own thread (obstacle detector beside it) while Hybrid-A* plans. Only the
+  # test folders named here: the other learning suites run LibTorch's OpenMP threads, which TSan cannot see.
+  build_and_test tsan "Concurrent|Thread|CostLayer|LiveLayer" -DCMAKE_BUILD_TYPE=RelWithDebInfo -DTRAV_TSAN=ON \
+    -DTRAV_BUILD_BENCHMARKS=OFF -DTRAV_BUILD_DEMOS=OFF -DTRAV_INSTALL_TEST=OFF \
+    "-DTRAV_TEST_DIRS=core;curves;plugin;planners;live"
 fi
 echo "=== trav tests: all passed ==="

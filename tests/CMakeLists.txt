@@ -22,18 +22,20 @@ function(trav_add_test name)
   endif()
 endfunction()
 
-# The ThreadSanitizer job builds only the folders with threaded tests: PCL's OpenNI2 dependency trips TSan
-# when it is merely loaded.
+# The ThreadSanitizer job names its folders itself (TRAV_TEST_DIRS, nothing appended): the threaded suites,
+# not the ones that run LibTorch's OpenMP threads (not instrumented: TSan cannot see their barriers).
 set(TRAV_TEST_DIRS "core;curves;io;drive;eval;plugin;planners;demos;consumer;benchmarks" CACHE STRING
   "Test folders to build")
-if(TRAV_BUILD_PERCEPTION)
-  list(APPEND TRAV_TEST_DIRS sim bev labels dataset)
-endif()
-if(TARGET trav_learning)
-  list(APPEND TRAV_TEST_DIRS learning)
-endif()
-if(TARGET trav_online)
-  list(APPEND TRAV_TEST_DIRS online)
+if(NOT TRAV_TSAN)
+  if(TRAV_BUILD_PERCEPTION)
+    list(APPEND TRAV_TEST_DIRS sim bev labels dataset)
+  endif()
+  if(TARGET trav_learning)
+    list(APPEND TRAV_TEST_DIRS learning)
+  endif()
+  if(TARGET trav_online)
+    list(APPEND TRAV_TEST_DIRS online live)
+  endif()
 endif()
 foreach(dir ${TRAV_TEST_DIRS})
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${dir}/CMakeLists.txt)

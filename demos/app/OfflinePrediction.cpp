@@ -123,7 +123,7 @@ namespace trav::app
             {
                 const at::Tensor f = features->features(input);  // [D, H, W]
                 const at::Tensor similarity =
-                    bank->similarity(f.permute({1, 2, 0}).reshape({-1, f.size(0)})).reshape({f.size(1), f.size(2)});
+                    bank->similarity(f.reshape({f.size(0), -1}).t()).reshape({f.size(1), f.size(2)});
                 traversability = similarity.to(at::kCPU, at::kFloat).contiguous();
                 float *values = traversability.data_ptr<float>();
                 for (int64_t i = 0; i < traversability.numel(); ++i)

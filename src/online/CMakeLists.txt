@@ -1,7 +1,7 @@
 # trav::online — section III-D: the prototype queue built while driving (Chinese-restaurant process with
 # momentum updates), traversability as similarity to it, and its projection into odom-frame maps for the
 # planners. LibTorch for the feature tensors; core and bev for the grids.
-add_library(trav_online AllocatorTuning.cpp PrototypeBank.cpp OdomMapProjection.cpp TraversabilityCostLayer.cpp TrainingPrototypes.cpp)
+add_library(trav_online AllocatorTuning.cpp PrototypeBank.cpp SimilarityKernel.cpp OdomMapProjection.cpp TraversabilityCostLayer.cpp TrainingPrototypes.cpp)
 add_library(trav::online ALIAS trav_online)
 set_target_properties(trav_online PROPERTIES EXPORT_NAME online OUTPUT_NAME trav_online)
 target_include_directories(trav_online PUBLIC

@@ -2,7 +2,10 @@
 
 #include "trav/core/Error.h"
 
+#include "SimilarityKernel.h"
+
 #include <ATen/ATen.h>
+#include <ATen/Parallel.h>
 #include <nlohmann/json.hpp>
 
 #include <cmath>
@@ -252,6 +255,8 @@ namespace trav::online
             throw InputError("prototype bank: similarity needs [N, " + std::to_string(dimension_) + "] features");
         if (empty())
             throw InputError("prototype bank: no prototype yet (nothing has been driven over)");
+        if (features.device().is_cpu() && detail::hasVectorSimilarityKernel())
+            return similarityOnCpu(features);
         const at::Tensor bank_t = prototypes().to(features.device(), features.scalar_type()).t().contiguous();
         // max_k cos(f, v_k) = max_k (f . v_k) / |f| (the v_k are unit): the products of the raw features, the
         // norms divided out once per pixel. In row chunks: one [N, K] product of a whole BEV is a fresh 36 MB
@@ -266,7 +271,25 @@ namespace trav::online
             at::Tensor out = best.narrow(0, start, chunk.size(0));
             at::amax_out(out, at::mm(chunk, bank_t), {1});
         }
-        return best.div_(features.norm(2, {1}).clamp_min_(1e-12));
+        const at::Tensor norms = features.norm(2, {1});
+        return best.div_(norms.clamp_min(1e-12)).masked_fill_(norms.isfinite().logical_not(), NAN);
+    }
+
+    at::Tensor PrototypeBank::similarityOnCpu(const at::Tensor &features) const
+    {
+        // The features stay where they are (a [D, H, W] network output viewed as [N, D] is read in place) and
+        // the [N, K] products never exist: 3.8-4.5 ms instead of 5.2-6.8 ms with BLAS for 90,000 x 16 x 100 on
+        // one core (docs/BENCHMARKS.md).
+        const at::Tensor values = features.scalar_type() == at::kFloat ? features : features.to(at::kFloat);
+        const detail::FeatureView view{values.data_ptr<float>(), values.size(0), dimension_, values.stride(0),
+                                       values.stride(1)};
+        at::Tensor best = at::empty({view.pixels}, values.options().memory_format(at::MemoryFormat::Contiguous));
+        float *out = best.data_ptr<float>();
+        constexpr std::int64_t kPixelsPerTask = 4096;
+        at::parallel_for(0, view.pixels, kPixelsPerTask, [&](std::int64_t first, std::int64_t last) {
+            detail::maxCosineSimilarity(view, first, last, values_.data(), static_cast<int>(size()), out + first);
+        });
+        return features.scalar_type() == at::kFloat ? best : best.to(features.scalar_type());
     }
 
     at::Tensor PrototypeBank::prototypes() const

@@ -212,7 +212,8 @@ namespace trav::online
         const c10::InferenceMode inference;
         const at::Tensor features = model_.features(networkInput(image, model_.config().channels));
         const std::int64_t dimension = features.size(0);
-        const at::Tensor pixels = features.reshape({dimension, -1}).t().contiguous();
+        // [H W, D] as a view of the [D, H, W] output: the similarity kernel reads that layout in place.
+        const at::Tensor pixels = features.reshape({dimension, -1}).t();
         result.timings.inference_ms = millisecondsSince(stage);
 
         // Section III-D: the queue learns from what the wheels touch now and touched before.

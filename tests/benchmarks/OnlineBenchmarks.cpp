@@ -31,16 +31,25 @@ namespace
         return PrototypeBank(unitRows(prototypes, dimension, 1), options);
     }
 
+    /// Arguments: D, prototypes, layout (0: row-major [N, D]; 1: a network's [D, H, W] output viewed as
+    /// [N, D], what the live cost layer passes).
     void BM_PrototypeSimilarity(benchmark::State &state)
     {
         at::set_num_threads(1);
         const std::int64_t dimension = state.range(0), prototypes = state.range(1);
         const PrototypeBank bank = bankOf(prototypes, dimension);
-        const at::Tensor features = unitRows(300 * 300, dimension, 2);
+        const at::Tensor rows = unitRows(300 * 300, dimension, 2);
+        const at::Tensor features = state.range(2) == 1 ? rows.t().contiguous().t() : rows;
         for (auto _ : state)
             benchmark::DoNotOptimize(bank.similarity(features));
     }
-    BENCHMARK(BM_PrototypeSimilarity)->Args({16, 100})->Args({32, 100})->Args({16, 400})->Unit(benchmark::kMillisecond);
+    BENCHMARK(BM_PrototypeSimilarity)
+        ->ArgNames({"D", "K", "channel_major"})
+        ->Args({16, 100, 1})
+        ->Args({16, 100, 0})
+        ->Args({32, 100, 1})
+        ->Args({16, 400, 1})
+        ->Unit(benchmark::kMillisecond);
 
     void BM_PrototypeObserve(benchmark::State &state)
     {

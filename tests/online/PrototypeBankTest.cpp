@@ -8,8 +8,13 @@
 #include <ATen/ATen.h>
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <fstream>
+#include <limits>
+#include <string>
+#include <tuple>
+#include <utility>
 #include <vector>
 
 namespace trav::online
@@ -187,6 +192,74 @@ namespace trav::online
             EXPECT_NEAR(s[0].item<float>(), std::cos(0.3), 1e-6);
             EXPECT_NEAR(s[1].item<float>(), 0.0, 1e-6);   // (-1, 0): cos 0 with (0, 1), -1 with (1, 0)
             EXPECT_NEAR(s[2].item<float>(), 0.0, 1e-6);   // (0, -1): 0 with (1, 0)
+        }
+
+        /// max_k cos(f, v_k) in double precision, by definition (NaN for a non-finite feature, 0 for a zero one).
+        std::vector<double> plainSimilarity(const at::Tensor &features, const at::Tensor &prototypes)
+        {
+            const at::Tensor f = features.to(at::kDouble).contiguous(), v = prototypes.to(at::kDouble).contiguous();
+            std::vector<double> best(static_cast<std::size_t>(f.size(0)));
+            for (std::int64_t n = 0; n < f.size(0); ++n)
+            {
+                double norm = 0.0;
+                for (std::int64_t d = 0; d < f.size(1); ++d)
+                    norm += f[n][d].item<double>() * f[n][d].item<double>();
+                norm = std::sqrt(norm);
+                double value = -std::numeric_limits<double>::infinity();
+                for (std::int64_t k = 0; k < v.size(0); ++k)
+                {
+                    double dot = 0.0;
+                    for (std::int64_t d = 0; d < f.size(1); ++d)
+                        dot += f[n][d].item<double>() * v[k][d].item<double>();
+                    value = std::max(value, dot);
+                }
+                best[static_cast<std::size_t>(n)] = !std::isfinite(norm) ? std::nan("") : value / std::max(norm, 1e-12);
+            }
+            return best;
+        }
+
+        TEST(PrototypeBank, SimilarityMatchesThePlainDefinitionInEveryLayout)
+        {
+            at::manual_seed(5);
+            const float nan = std::nanf(""), inf = std::numeric_limits<float>::infinity();
+            // Sizes that leave partial pixel blocks (16) and prototype tiles (5) of the CPU kernel.
+            for (const auto &[pixels, dimension, prototypes] :
+                 std::vector<std::tuple<std::int64_t, std::int64_t, std::int64_t>>{{203, 16, 37}, {50, 3, 1}, {17, 32, 5}})
+            {
+                PrototypeBankOptions options;
+                options.capacity = static_cast<int>(prototypes);
+                const PrototypeBank bank(at::randn({prototypes, dimension}), options);
+                at::Tensor map = at::randn({dimension, pixels});  // a network's [D, N] output
+                map.select(1, 2).zero_();
+                map[0][4] = nan;
+                map[dimension - 1][9] = inf;
+                const at::Tensor row_major = map.t().contiguous();
+                const std::vector<double> expected = plainSimilarity(row_major, bank.prototypes());
+                const std::vector<std::pair<std::string, at::Tensor>> layouts{
+                    {"row-major [N, D]", row_major},
+                    {"[D, N] viewed as [N, D]", map.t()},
+                    {"double", row_major.to(at::kDouble)},
+                };
+                for (const auto &[name, features] : layouts)
+                {
+                    const at::Tensor s = bank.similarity(features).to(at::kDouble).contiguous();
+                    ASSERT_EQ(s.size(0), pixels) << name;
+                    for (std::int64_t n = 0; n < pixels; ++n)
+                    {
+                        const double value = s[n].item<double>(), want = expected[static_cast<std::size_t>(n)];
+                        if (std::isnan(want))
+                            EXPECT_TRUE(std::isnan(value)) << name << " pixel " << n << ": " << value;
+                        else
+                            EXPECT_NEAR(value, want, 1e-5) << name << " pixel " << n << " (D " << dimension << ")";
+                    }
+                }
+                // Every other pixel: a view with a pixel stride of 2 D.
+                const at::Tensor strided = bank.similarity(row_major.slice(0, 0, pixels, 2)).contiguous();
+                for (std::int64_t n = 0; 2 * n < pixels; ++n)
+                    if (!std::isnan(expected[static_cast<std::size_t>(2 * n)]))
+                        EXPECT_NEAR(strided[n].item<double>(), expected[static_cast<std::size_t>(2 * n)], 1e-5) << n;
+                EXPECT_EQ(bank.similarity(at::zeros({0, dimension})).size(0), 0);
+            }
         }
 
         TEST(PrototypeBank, SkipsNonFiniteAndZeroSamplesAndRejectsWrongShapes)

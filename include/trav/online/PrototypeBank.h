@@ -72,7 +72,9 @@ namespace trav::online
         PrototypeUpdate observe(const at::Tensor &samples);
 
         /// \brief max_i cos(f, v_i) for every row of `features` [N, D] (normalised here), on the features'
-        /// device: [N] in [-1, 1]. \throws InputError for a wrong shape or an empty bank.
+        /// device: [N] in [-1, 1]; NaN for a feature with a non-finite value, 0 for a zero one. Any strides:
+        /// on the CPU a network's [D, H, W] output is read in place through `map.reshape({D, -1}).t()`.
+        /// \throws InputError for a wrong shape or an empty bank.
         at::Tensor similarity(const at::Tensor &features) const;
 
         /// \brief [K, D] float32 on the CPU, unit rows.
@@ -116,6 +118,7 @@ namespace trav::online
         {
             return values_.data() + index * static_cast<std::size_t>(dimension_);
         }
+        at::Tensor similarityOnCpu(const at::Tensor &features) const;
         static PrototypeBank loadFile(const std::string &path, const PrototypeBankOptions *override_options);
         void add(const float *unit_sample, std::int64_t count);
         void mergeClosestPair();
