@@ -257,22 +257,7 @@ namespace trav::online
             throw InputError("prototype bank: no prototype yet (nothing has been driven over)");
         if (features.device().is_cpu() && detail::hasVectorSimilarityKernel())
             return similarityOnCpu(features);
-        const at::Tensor bank_t = prototypes().to(features.device(), features.scalar_type()).t().contiguous();
-        // max_k cos(f, v_k) = max_k (f . v_k) / |f| (the v_k are unit): the products of the raw features, the
-        // norms divided out once per pixel. In row chunks: one [N, K] product of a whole BEV is a fresh 36 MB
-        // allocation each frame, and its page faults cost ~15x the arithmetic on a CPU (measured: 100 ms vs 7 ms
-        // for 90,000 x 32 x 100).
-        constexpr std::int64_t kChunkRows = 4096;
-        const std::int64_t rows = features.size(0);
-        at::Tensor best = at::empty({rows}, features.options());
-        for (std::int64_t start = 0; start < rows; start += kChunkRows)
-        {
-            const at::Tensor chunk = features.narrow(0, start, std::min(kChunkRows, rows - start));
-            at::Tensor out = best.narrow(0, start, chunk.size(0));
-            at::amax_out(out, at::mm(chunk, bank_t), {1});
-        }
-        const at::Tensor norms = features.norm(2, {1});
-        return best.div_(norms.clamp_min(1e-12)).masked_fill_(norms.isfinite().logical_not(), NAN);
+        return detail::similarityByMatrixProduct(features, prototypes());
     }
 
     at::Tensor PrototypeBank::similarityOnCpu(const at::Tensor &features) const

@@ -1,7 +1,10 @@
 #pragma once
 /// \file
-/// \brief Private to trav::online: the CPU kernel behind PrototypeBank::similarity, max over unit prototypes of
-/// a pixel feature's cosine similarity, for any memory layout of the features.
+/// \brief Private to trav::online: the two implementations behind PrototypeBank::similarity, the max over unit
+/// prototypes of a pixel feature's cosine similarity: a CPU kernel for any memory layout of the features, and a
+/// matrix product for other devices.
+
+#include <ATen/core/Tensor.h>
 
 #include <cstdint>
 
@@ -18,6 +21,11 @@ namespace trav::online::detail
         std::int64_t pixel_stride = 0;
         std::int64_t channel_stride = 0;
     };
+
+    /// \brief What the kernel computes, by a chunked matrix product on the features' device (any device, any
+    /// float type): [N] for `features` [N, D] and `unit_prototypes` [K, D], K >= 1. The path for GPUs and for
+    /// CPUs without AVX2.
+    at::Tensor similarityByMatrixProduct(const at::Tensor &features, const at::Tensor &unit_prototypes);
 
     /// \brief True when this CPU runs the vector kernel (x86-64 with AVX2 and FMA); else
     /// maxCosineSimilarity() is not to be called and the caller uses a matrix product.

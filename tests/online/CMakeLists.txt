@@ -5,6 +5,7 @@ endif()
 trav_add_test(trav_online_tests
   SOURCES PrototypeBankTest.cpp OdomMapProjectionTest.cpp CostLayerTest.cpp AllocatorTuningTest.cpp
   LIBS trav::online trav::plugin trav::sim)
+target_include_directories(trav_online_tests PRIVATE ${PROJECT_SOURCE_DIR}/src/online)  # SimilarityKernel.h
 
 # Training and adaptation on generated drives: one process for the whole suite, which trains once
 # (~2.5 min in Release; TRAV_SLOW_TESTS).

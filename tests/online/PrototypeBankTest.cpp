@@ -3,6 +3,7 @@
 #include "trav/core/Error.h"
 #include "trav/online/PrototypeBank.h"
 
+#include "SimilarityKernel.h"  // private: both paths of PrototypeBank::similarity
 #include "TempDir.h"
 
 #include <ATen/ATen.h>
@@ -240,24 +241,34 @@ namespace trav::online
                     {"[D, N] viewed as [N, D]", map.t()},
                     {"double", row_major.to(at::kDouble)},
                 };
-                for (const auto &[name, features] : layouts)
-                {
-                    const at::Tensor s = bank.similarity(features).to(at::kDouble).contiguous();
-                    ASSERT_EQ(s.size(0), pixels) << name;
-                    for (std::int64_t n = 0; n < pixels; ++n)
+                for (const auto &[layout, features] : layouts)
+                    // The bank's choice (the vector kernel on an AVX2 CPU) and the matrix-product path of other
+                    // devices and CPUs.
+                    for (const auto &[path, s] :
+                         {std::pair{"bank", bank.similarity(features)},
+                          std::pair{"matrix product", detail::similarityByMatrixProduct(features, bank.prototypes())}})
                     {
-                        const double value = s[n].item<double>(), want = expected[static_cast<std::size_t>(n)];
-                        if (std::isnan(want))
-                            EXPECT_TRUE(std::isnan(value)) << name << " pixel " << n << ": " << value;
-                        else
-                            EXPECT_NEAR(value, want, 1e-5) << name << " pixel " << n << " (D " << dimension << ")";
+                        const std::string name = layout + ", " + path;
+                        const at::Tensor values = s.to(at::kDouble).contiguous();
+                        ASSERT_EQ(values.size(0), pixels) << name;
+                        for (std::int64_t n = 0; n < pixels; ++n)
+                        {
+                            const double value = values[n].item<double>(), want = expected[static_cast<std::size_t>(n)];
+                            if (std::isnan(want))
+                                EXPECT_TRUE(std::isnan(value)) << name << " pixel " << n << ": " << value;
+                            else
+                                EXPECT_NEAR(value, want, 1e-5) << name << " pixel " << n << " (D " << dimension << ")";
+                        }
                     }
-                }
                 // Every other pixel: a view with a pixel stride of 2 D.
                 const at::Tensor strided = bank.similarity(row_major.slice(0, 0, pixels, 2)).contiguous();
                 for (std::int64_t n = 0; 2 * n < pixels; ++n)
-                    if (!std::isnan(expected[static_cast<std::size_t>(2 * n)]))
-                        EXPECT_NEAR(strided[n].item<double>(), expected[static_cast<std::size_t>(2 * n)], 1e-5) << n;
+                {
+                    const double want = expected[static_cast<std::size_t>(2 * n)];
+                    if (std::isnan(want))
+                        continue;
+                    EXPECT_NEAR(strided[n].item<double>(), want, 1e-5) << n;
+                }
                 EXPECT_EQ(bank.similarity(at::zeros({0, dimension})).size(0), 0);
             }
         }
