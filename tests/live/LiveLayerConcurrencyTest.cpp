@@ -10,9 +10,9 @@
 #include "trav/planners/HybridAStar.h"
 #include "trav/plugin/CostLayer.h"
 #include "trav/plugin/TraversabilitySetup.h"
-#include "trav/sim/Simulation.h"
 
 #include "TempDir.h"
+#include "TinyLiveSetup.h"
 
 #include <ATen/Parallel.h>
 #include <gtest/gtest.h>
@@ -20,7 +20,6 @@
 #include <ompl/base/spaces/SE2StateSpace.h>
 #include <ompl/util/Console.h>
 #include <ompl/util/RandomNumbers.h>
-#include <torch/torch.h>
 
 #include <atomic>
 #include <chrono>
@@ -55,18 +54,9 @@ namespace trav::online
         ompl::msg::setLogLevel(ompl::msg::LOG_WARN);
         ompl::RNG::setSeed(3);
         const test::TempDir folder;
-        sim::SimulationOptions simulation;
-        simulation.scenario = sim::Scenario::OffroadSummer;
-        simulation.seed = 5;
-        simulation.frames = 24;
-        sim::simulateDrive(simulation, folder.file("drive"));
-        torch::manual_seed(1);
-        learning::NetworkConfig config;
-        config.base_width = 4;
-        config.feature_dim = 8;
-        config.bev_rows = config.bev_cols = kCells;
-        learning::TraversabilityNet net(config);
-        learning::saveModel(net, folder.file("model"));
+        constexpr int kFeatureDim = 8;
+        test::simulateShortDrive(24, folder.file("drive"));
+        test::saveTinyModel(kCells, kFeatureDim, folder.file("model"));
 
         const drive::Drive drive = drive::Drive::open(folder.file("drive"));
         CostLayerOptions options;
@@ -75,7 +65,7 @@ namespace trav::online
         ASSERT_TRUE(options.concurrent_obstacles);  // the detector's own thread is part of what is tested
         plugin::CostLayer maps;
         TraversabilityCostLayer perception(drive.spec(), learning::TraversabilityModel::load(folder.file("model")),
-                                           options, PrototypeBank(config.feature_dim),
+                                           options, PrototypeBank(kFeatureDim),
                                            [&maps](std::shared_ptr<const TraversabilityMap> map, double stamp) {
                                                maps.publish(std::move(map), stamp);
                                            });

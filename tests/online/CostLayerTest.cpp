@@ -9,6 +9,7 @@
 #include "trav/sim/Simulation.h"
 
 #include "TempDir.h"
+#include "TinyLiveSetup.h"
 
 #include <gtest/gtest.h>
 #include <torch/torch.h>
@@ -29,18 +30,8 @@ namespace trav::online
             static void SetUpTestSuite()
             {
                 folder_ = std::make_unique<test::TempDir>();
-                sim::SimulationOptions options;
-                options.scenario = sim::Scenario::OffroadSummer;
-                options.seed = 5;
-                options.frames = 30;  // ~3 s: the wheels reach ground the fused BEV observed earlier
-                sim::simulateDrive(options, folder_->file("drive"));
-                torch::manual_seed(1);
-                learning::NetworkConfig config;
-                config.base_width = 4;
-                config.feature_dim = 8;
-                config.bev_rows = config.bev_cols = kCells;
-                learning::TraversabilityNet net(config);
-                learning::saveModel(net, folder_->file("model"));
+                test::simulateShortDrive(30, folder_->file("drive"));  // ~3 s: the wheels reach ground observed earlier
+                test::saveTinyModel(kCells, 8, folder_->file("model"));
             }
             static void TearDownTestSuite()
             {
