@@ -263,12 +263,11 @@ namespace trav::online
     at::Tensor PrototypeBank::similarityOnCpu(const at::Tensor &features) const
     {
         // The features stay where they are (a [D, H, W] network output viewed as [N, D] is read in place) and
-        // the [N, K] products never exist: 3.8-4.5 ms instead of 5.2-6.8 ms with BLAS for 90,000 x 16 x 100 on
-        // one core (docs/BENCHMARKS.md).
+        // the [N, K] products never exist (docs/BENCHMARKS.md: faster than the BLAS path for 90,000 x 16 x 100).
         const at::Tensor values = features.scalar_type() == at::kFloat ? features : features.to(at::kFloat);
         const detail::FeatureView view{values.data_ptr<float>(), values.size(0), dimension_, values.stride(0),
                                        values.stride(1)};
-        at::Tensor best = at::empty({view.pixels}, values.options().memory_format(at::MemoryFormat::Contiguous));
+        at::Tensor best = at::empty({view.pixels}, values.options());
         float *out = best.data_ptr<float>();
         constexpr std::int64_t kPixelsPerTask = 4096;
         at::parallel_for(0, view.pixels, kPixelsPerTask, [&](std::int64_t first, std::int64_t last) {

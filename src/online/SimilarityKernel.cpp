@@ -24,7 +24,7 @@ namespace trav::online::detail
         // for 90,000 x 32 x 100).
         constexpr std::int64_t kChunkRows = 4096;
         const std::int64_t rows = features.size(0);
-        at::Tensor best = at::empty({rows}, features.options().memory_format(at::MemoryFormat::Contiguous));
+        at::Tensor best = at::empty({rows}, features.options());
         for (std::int64_t start = 0; start < rows; start += kChunkRows)
         {
             const at::Tensor chunk = features.narrow(0, start, std::min(kChunkRows, rows - start));
@@ -45,11 +45,16 @@ namespace trav::online::detail
         constexpr int kBlockPixels = 16;
         constexpr int kTilePrototypes = 5;
 
+        int tileCount(int prototype_count)
+        {
+            return (prototype_count + kTilePrototypes - 1) / kTilePrototypes;
+        }
+
         /// [tiles][dimension][kTilePrototypes]: one tile's weights of one dimension are adjacent, for the
         /// broadcasts. The last tile is padded with copies of the last prototype (a duplicate leaves a max alone).
         std::vector<float> packPrototypes(const float *unit_prototypes, int prototype_count, int dimension)
         {
-            const int tiles = (prototype_count + kTilePrototypes - 1) / kTilePrototypes;
+            const int tiles = tileCount(prototype_count);
             std::vector<float> packed(static_cast<std::size_t>(tiles) * dimension * kTilePrototypes);
             for (int t = 0; t < tiles; ++t)
                 for (int d = 0; d < dimension; ++d)
@@ -117,7 +122,6 @@ namespace trav::online::detail
                             dots[j][1] = _mm256_fmadd_ps(high, weight, dots[j][1]);
                         }
                     }
-                    // max(best, dot) returns its second operand when one is NaN: a NaN feature stays NaN.
 #pragma GCC unroll 5
                     for (int j = 0; j < kTilePrototypes; ++j)
                     {
@@ -147,8 +151,7 @@ namespace trav::online::detail
                              const float *unit_prototypes, int prototype_count, float *out)
     {
         const std::vector<float> packed = packPrototypes(unit_prototypes, prototype_count, features.dimension);
-        similarityAvx2(features, first, last, packed.data(),
-                       (prototype_count + kTilePrototypes - 1) / kTilePrototypes, out);
+        similarityAvx2(features, first, last, packed.data(), tileCount(prototype_count), out);
     }
 #else
     bool hasVectorSimilarityKernel()
