@@ -4,10 +4,12 @@ include(GoogleTest)
 # Where the real data of ../shared/data lives; tests that need it skip, saying so, when it is absent.
 set(TRAV_SHARED_DATA_DIR "${PROJECT_SOURCE_DIR}/../shared/data" CACHE PATH "shared/data folder for tests")
 
-# trav_add_test(NAME [WHOLE] SOURCES... LIBS ...): one gtest executable, its tests discovered into ctest
-# (WHOLE: one ctest entry that runs every test in one process, for suites whose shared set-up is expensive).
+# trav_add_test(NAME [WHOLE [SECONDS s]] SOURCES... LIBS ...): one gtest executable, its tests discovered into
+# ctest (WHOLE: one ctest entry that runs every test in one process, for suites whose shared set-up is
+# expensive; SECONDS: about how long it runs, so that `ctest -j` starts it first on a fresh clone, which has no
+# timing history: started last, the 3.7-minute suite ran alone at the end of CI's Release stage).
 function(trav_add_test name)
-  cmake_parse_arguments(ARG "WHOLE" "" "SOURCES;LIBS" ${ARGN})
+  cmake_parse_arguments(ARG "WHOLE" "SECONDS" "SOURCES;LIBS" ${ARGN})
   add_executable(${name} ${ARG_SOURCES})
   target_link_libraries(${name} PRIVATE ${ARG_LIBS} GTest::gtest GTest::gtest_main trav_warnings)
   target_include_directories(${name} PRIVATE ${PROJECT_SOURCE_DIR}/tests)
@@ -17,6 +19,9 @@ function(trav_add_test name)
   if(ARG_WHOLE)
     add_test(NAME ${name} COMMAND ${name})
     set_tests_properties(${name} PROPERTIES TIMEOUT 1200)
+    if(ARG_SECONDS)
+      set_tests_properties(${name} PROPERTIES COST ${ARG_SECONDS})
+    endif()
   else()
     gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
   endif()

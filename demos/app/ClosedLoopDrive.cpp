@@ -446,7 +446,8 @@ namespace trav::app
         learning::InferenceOptions inference;
         inference.device = options.device;
         learning::TraversabilityModel model = learning::TraversabilityModel::load(options.model, inference);
-        const online::CostLayerOptions layer_options = layerOptionsFor(options.layer, model, options.calibration);
+        const online::CostLayerOptions layer_options = layerOptionsFor(options.layer, model, options.model, options.similarity_mapping,
+                                                                       options.calibration);
         std::string bank_path = options.bank;
         if (bank_path.empty() && options.warm_start && options.mode == online::PrototypeMode::Adaptive &&
             fs::exists(fs::path(options.model) / "prototypes.json"))

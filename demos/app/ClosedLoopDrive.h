@@ -151,6 +151,7 @@ namespace trav::app
         /// first replans fail and the first intervention bootstraps the queue.
         bool warm_start = true;
         std::string calibration;  ///< a calibration.json applied to T; empty: none
+        std::string similarity_mapping;  ///< similarity -> T, as LiveRunOptions::similarity_mapping
         sim::SimulationOptions simulation;
         online::CostLayerOptions layer;
         /// \brief Forward-only (Dubins) Hybrid-A*, unobserved cells allowed at a cost, cost weight 12 (low-T ground

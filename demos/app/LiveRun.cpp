@@ -43,14 +43,14 @@ namespace trav::app
                 throw InputError(out + ": cannot create the output folder: " + error.message());
         }
 
-        /// nav2 costs of the frame in the BEV layout: 0..252 from T, 254 lethal, 255 unobserved.
+        /// nav2 costs of the frame in the BEV layout: 0..252 from T, 254 lethal, 255 unknown.
         cv::Mat nav2Costs(const online::CostLayerFrame &frame)
         {
-            cv::Mat costs(frame.observed.size(), CV_8UC1, cv::Scalar(io::nav2_cost::kUnknown));
+            cv::Mat costs(frame.known.size(), CV_8UC1, cv::Scalar(io::nav2_cost::kUnknown));
             for (int row = 0; row < costs.rows; ++row)
                 for (int col = 0; col < costs.cols; ++col)
                 {
-                    if (frame.observed.at<std::uint8_t>(row, col) == 0)
+                    if (frame.known.at<std::uint8_t>(row, col) == 0)
                         continue;
                     costs.at<std::uint8_t>(row, col) = frame.lethal.at<std::uint8_t>(row, col) != 0
                                                            ? io::nav2_cost::kLethal
@@ -61,10 +61,10 @@ namespace trav::app
 
         cv::Mat colourTraversability(const online::CostLayerFrame &frame)
         {
-            cv::Mat colour(frame.observed.size(), CV_8UC3, cv::Scalar(0, 0, 0));
+            cv::Mat colour(frame.known.size(), CV_8UC3, cv::Scalar(0, 0, 0));
             for (int row = 0; row < colour.rows; ++row)
                 for (int col = 0; col < colour.cols; ++col)
-                    if (frame.observed.at<std::uint8_t>(row, col) != 0)
+                    if (frame.known.at<std::uint8_t>(row, col) != 0)
                     {
                         const cv::Scalar c = frame.lethal.at<std::uint8_t>(row, col) != 0
                                                  ? cv::Scalar(255, 0, 255)
@@ -157,10 +157,22 @@ namespace trav::app
         return planning.validate();
     }
 
+    online::SimilarityMapping similarityMappingFor(const std::string &model_dir, const std::string &choice)
+    {
+        if (choice == "linear")
+            return {};
+        if (!choice.empty())
+            return online::loadSimilarityMapping(choice);
+        const fs::path fitted = fs::path(model_dir) / online::kSimilarityMappingFile;
+        return fs::exists(fitted) ? online::loadSimilarityMapping(fitted.string()) : online::SimilarityMapping{};
+    }
+
     online::CostLayerOptions layerOptionsFor(const online::CostLayerOptions &layer,
-                                             const learning::TraversabilityModel &model, const std::string &calibration)
+                                             const learning::TraversabilityModel &model, const std::string &model_dir,
+                                             const std::string &mapping_choice, const std::string &calibration)
     {
         online::CostLayerOptions options = layer;
+        options.mapping = similarityMappingFor(model_dir, mapping_choice);
         options.bev.rows = model.config().bev_rows;
         options.bev.cols = model.config().bev_cols;
         options.bev.resolution = model.config().resolution;
@@ -178,7 +190,8 @@ namespace trav::app
         learning::InferenceOptions inference;
         inference.device = options.device;
         learning::TraversabilityModel model = learning::TraversabilityModel::load(options.model, inference);
-        const online::CostLayerOptions layer_options = layerOptionsFor(options.layer, model, options.calibration);
+        const online::CostLayerOptions layer_options = layerOptionsFor(options.layer, model, options.model, options.similarity_mapping,
+                                                                       options.calibration);
         online::PrototypeBank bank = initialPrototypeBank(options.model, options.bank, options.mode,
                                                           options.layer.prototypes, model.config().feature_dim);
         prepareOutput(options.out);
@@ -206,7 +219,7 @@ namespace trav::app
 
             const fs::path out(options.out);
             eval::writeTraversabilityPng((out / "traversability" / (frame.stem + ".png")).string(), result.traversability,
-                                         result.observed);
+                                         result.known);
             writePngAtomically((out / "cost" / (frame.stem + ".png")).string(), nav2Costs(result));
             const online::CostLayerTimings &t = result.timings;
             const double values[] = {t.bev_ms,       t.inference_ms,      t.prototypes_ms, t.traversability_ms,
@@ -305,6 +318,11 @@ namespace trav::app
         run["frames"] = summary.frames;
         run["model"] = options.model;
         run["calibration"] = options.calibration.empty() ? nlohmann::ordered_json() : nlohmann::ordered_json(options.calibration);
+        const online::SimilarityMapping &mapping = layer_options.mapping;
+        run["similarity_mapping"] =
+            mapping.kind == online::SimilarityMapping::Kind::Logistic
+                ? nlohmann::ordered_json{{"kind", "logistic"}, {"centre", mapping.centre}, {"width", mapping.width}}
+                : nlohmann::ordered_json{{"kind", "linear"}, {"zero_at", mapping.zero_at}, {"one_at", mapping.one_at}};
         run["device"] = options.device;
         run["published"] = summary.published;
         run["timings"] = timings;

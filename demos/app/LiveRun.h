@@ -37,6 +37,8 @@ namespace trav::app
         std::string method;  ///< run.json's `method`; empty: "trav-<mode>"
         /// \brief A calibration.json (`trav calibrate`) applied to T; empty: T uncalibrated.
         std::string calibration;
+        /// \brief Similarity -> T (similarityMappingFor): empty = the model's fitted one when it has it.
+        std::string similarity_mapping;
         online::CostLayerOptions layer;
         /// \brief Replan to this odom-frame goal [m] every frame (heading: from the vehicle towards it).
         std::optional<Eigen::Vector2d> goal;
@@ -79,14 +81,22 @@ namespace trav::app
     /// \brief The planar pose (x, y, heading of the vehicle's x axis) of a 3D pose.
     curves::Pose2D planarPose(const Eigen::Isometry3d &T);
 
+    /// \brief The similarity -> T rule of a run: `choice` "linear" = the default SimilarityMapping (clamped cosine),
+    /// a file = that mapping (online::loadSimilarityMapping), empty = `<model_dir>/similarity_mapping.json` (the
+    /// logistic mapping `trav train` fitted on the training labels) when present, else linear.
+    /// \throws InputError naming the file when it does not read.
+    online::SimilarityMapping similarityMappingFor(const std::string &model_dir, const std::string &choice);
+
+    /// \brief `layer` with the BEV geometry of `model`, the similarity mapping of `model_dir` / `mapping_choice`
+    /// (similarityMappingFor) and, when `calibration` names a file, its calibration.
+    /// \throws InputError naming the mapping or calibration file when it does not read.
+    online::CostLayerOptions layerOptionsFor(const online::CostLayerOptions &layer,
+                                             const learning::TraversabilityModel &model, const std::string &model_dir,
+                                             const std::string &mapping_choice, const std::string &calibration);
+
     /// \brief The prototype bank a live run starts from: `bank_path` when given, else a fresh queue (Adaptive)
     /// or `<model>/prototypes.json` (Fixed: the training set's). \throws InputError when the file is missing
     /// or its dimension is not the model's `dimension`.
-    /// \brief `layer` with the BEV geometry of `model` and, when `calibration` names a file, its calibration.
-    /// \throws InputError naming the calibration file when it does not read.
-    online::CostLayerOptions layerOptionsFor(const online::CostLayerOptions &layer,
-                                             const learning::TraversabilityModel &model, const std::string &calibration);
-
     online::PrototypeBank initialPrototypeBank(const std::string &model, const std::string &bank_path,
                                                online::PrototypeMode mode, online::PrototypeBankOptions bank_options,
                                                int dimension);

@@ -1,6 +1,7 @@
 #include "OfflinePrediction.h"
 
 #include "CliSupport.h"
+#include "LiveRun.h"
 
 #include "trav/core/Error.h"
 #include "trav/eval/PredictionImage.h"
@@ -108,7 +109,7 @@ namespace trav::app
         if (error)
             throw InputError(options.out + ": cannot create the output folder: " + error.message());
 
-        const online::SimilarityMapping mapping;
+        const online::SimilarityMapping mapping = similarityMappingFor(options.model, options.similarity_mapping);
         double total_ms = 0.0;
         for (std::size_t index = 0; index < dataset.size(); ++index)
         {

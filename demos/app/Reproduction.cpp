@@ -183,7 +183,8 @@ namespace trav::app
                 prototypes.seed = config.seed;
                 if (config.method == TrainingMethod::JungMaskContrast)
                     prototypes.prototypes = 1;  // V-STRONG: the mean trajectory feature
-                online::trainingPrototypes(out.string(), {data.string()}, prototypes).save((out / "prototypes.json").string());
+                online::saveTrainingSetPrototypes(online::trainingPrototypes(out.string(), {data.string()}, prototypes),
+                                                  out.string());
             }
             commands_.push_back("trav train --data " + data.string() + " --config " + config_file.string() + " --out " +
                                 out.string());
@@ -202,12 +203,16 @@ namespace trav::app
             if (options_.threads > 0)
                 o.threads = options_.threads;
             o.mode = mode;
-            o.bank = (model / "prototypes.json").string();  // adaptive: start from what training saw
+            // Section III-D: the adaptive queue opens its first prototype from the first wheel sample of the drive
+            // (a queue that starts from the training set's K-means centres holds nearly every sample within alpha
+            // already, so adaptive would equal fixed); fixed uses the training set's bank.
+            if (mode == online::PrototypeMode::Fixed)
+                o.bank = (model / "prototypes.json").string();
             o.layer.obstacle_override = obstacle_override;
             o.method = name;
             runLiveDrive(o);
             commands_.push_back("trav run --drive " + o.drive + " --model " + o.model + " --prototypes " +
-                                online::toString(mode) + " --bank " + o.bank +
+                                online::toString(mode) + (o.bank.empty() ? "" : " --bank " + o.bank) +
                                 (obstacle_override ? "" : " --no-obstacle-override") + " --out " + o.out);
             return o.out;
         }
@@ -438,8 +443,8 @@ namespace trav::app
                         block.push_back(&r);
                 writeBlock(md, block, true);
             }
-            md << "\n- " << kOurs << ": `trav run`, the deployed pipeline (adaptive prototypes from the training set's "
-                  "bank; sure LiDAR obstacles of the frame override T to 0).\n- "
+            md << "\n- " << kOurs << ": `trav run`, the deployed pipeline (adaptive prototypes, the queue empty at the start "
+                  "as in the paper; sure LiDAR obstacles of the frame override T to 0).\n- "
                << kOursNetwork << ": the same without the override (the network and the prototypes alone).\n- "
                << kSchmid << " and " << kJung
                << ": `trav predict` (offline, no override). SAM is not available here: SLIC superpixels stand in for "

@@ -79,6 +79,8 @@ namespace trav::app
             ->capture_default_str();
         command->add_option("--calibration", cli->options.calibration,
                             "apply this calibration of T (trav calibrate's calibration.json)");
+        command->add_option("--similarity-mapping", cli->options.similarity_mapping,
+                            "similarity -> T: linear (clamped cosine) or a similarity_mapping.json (default: the model's fitted logistic mapping when it has one)");
         command->add_option("--device", cli->options.device, "cpu, cuda or cuda:N")->capture_default_str();
         command->add_option("--threads", cli->options.threads, "LibTorch CPU threads (0: its default)")
             ->capture_default_str();

@@ -5,8 +5,13 @@
 #include "trav/core/Error.h"
 #include "trav/sim/Simulation.h"
 
+#include <Eigen/Core>
+
+#include <cmath>
 #include <iostream>
 #include <memory>
+#include <string>
+#include <vector>
 
 namespace trav::app
 {
@@ -20,6 +25,13 @@ namespace trav::app
             double lidar_rate_hz = sim::SimulationOptions{}.lidar_rate_hz;
             std::string out;
             bool odometry_drift = false;
+            // The sensors: what changes between real vehicles (defaults: sim::LidarOptions, sim::CameraOptions).
+            int lidar_beams = sim::LidarOptions{}.beams;
+            std::string lidar_elevation;  ///< "MIN,MAX" [deg]; empty: the default
+            double lidar_height = sim::LidarOptions{}.T_vehicle_lidar.translation().z();
+            double camera_fov = 0.0;  ///< horizontal [deg]; 0: the default focal length
+            double exposure = sim::CameraOptions{}.exposure;
+            std::string white_balance;  ///< "R,G,B" gains; empty: neutral
         };
 
         std::string scenarioNames()
@@ -38,6 +50,24 @@ namespace trav::app
             options.frames = cli.frames;
             options.lidar_rate_hz = cli.lidar_rate_hz;
             options.odometry_drift = cli.odometry_drift;
+            options.lidar.beams = cli.lidar_beams;
+            if (!cli.lidar_elevation.empty())
+            {
+                const std::vector<double> range = parseNumberList(cli.lidar_elevation, 2, "--lidar-elevation MIN,MAX");
+                options.lidar.min_elevation_deg = range[0];
+                options.lidar.max_elevation_deg = range[1];
+            }
+            if (!(std::isfinite(cli.lidar_height) && cli.lidar_height > 0.0 && cli.lidar_height <= 10.0))
+                throw InputError("--lidar-height: must lie in (0, 10] m, got " + std::to_string(cli.lidar_height));
+            options.lidar.T_vehicle_lidar.translation().z() = cli.lidar_height;
+            if (cli.camera_fov != 0.0)
+                options.camera.setHorizontalFieldOfView(cli.camera_fov);
+            options.camera.exposure = cli.exposure;
+            if (!cli.white_balance.empty())
+            {
+                const std::vector<double> gains = parseNumberList(cli.white_balance, 3, "--white-balance R,G,B");
+                options.camera.white_balance = Eigen::Vector3d(gains[0], gains[1], gains[2]);
+            }
             throwIfInvalid(options, "trav simulate");
             ProgressBar progress("simulate " + cli.scenario, static_cast<std::size_t>(cli.frames));
             sim::simulateDrive(options, cli.out, [&](int, int) { progress.advance(); });
@@ -61,6 +91,21 @@ namespace trav::app
         command->add_option("--out", cli->out, "drive folder to create (must not exist or be empty)")->required();
         command->add_flag("--odometry-drift", cli->odometry_drift,
                           "poses.csv drifts from the true poses (rendering and ground truth use the truth)");
+        command->add_option("--lidar-beams", cli->lidar_beams, "LiDAR rings (1..128)")->capture_default_str();
+        command->add_option("--lidar-elevation", cli->lidar_elevation,
+                            "lowest and highest beam MIN,MAX [deg] (default " +
+                                std::to_string(sim::LidarOptions{}.min_elevation_deg) + "," +
+                                std::to_string(sim::LidarOptions{}.max_elevation_deg) + ")");
+        command->add_option("--lidar-height", cli->lidar_height, "LiDAR mounting height above the ground [m]")
+            ->capture_default_str();
+        command->add_option("--camera-fov", cli->camera_fov,
+                            "camera's horizontal field of view [deg] (default: focal length " +
+                                std::to_string(sim::CameraOptions{}.fx) + " px)");
+        command->add_option("--exposure", cli->exposure,
+                            "camera exposure, a factor on the scenario's (0.1: dusk, 2: overexposed)")
+            ->capture_default_str();
+        command->add_option("--white-balance", cli->white_balance,
+                            "camera gains of the R,G,B channels (default 1,1,1; 1.3,1,0.7: warm)");
         command->callback([cli, &run] { run = [cli] { return runSimulate(*cli); }; });
     }
 }  // namespace trav::app

@@ -71,10 +71,22 @@ namespace trav::app
             prototypes.seed = config.seed;
             if (config.method == learning::TrainingMethod::JungMaskContrast)
                 prototypes.prototypes = 1;
-            const online::PrototypeBank bank = online::trainingPrototypes(result.model_dir, cli.data, prototypes);
-            bank.save(result.model_dir + "/prototypes.json");
-            std::cout << "training-set prototypes: " << bank.size() << " in " << result.model_dir
+            const online::TrainingSetPrototypes training_set =
+                online::trainingPrototypes(result.model_dir, cli.data, prototypes);
+            online::saveTrainingSetPrototypes(training_set, result.model_dir);
+            std::cout << "training-set prototypes: " << training_set.bank.size() << " in " << result.model_dir
                       << "/prototypes.json\n";
+            if (training_set.mapping)
+            {
+                const online::SimilarityMappingFit &fit = *training_set.mapping;
+                std::cout << "similarity -> T: logistic, centre " << fit.mapping.centre << ", width " << fit.mapping.width
+                          << " (fitted on " << fit.traversable << " traversable and " << fit.non_traversable
+                          << " non-traversable labelled pixels; mean T " << fit.mean_traversable << " / "
+                          << fit.mean_non_traversable << ") in " << result.model_dir << "/"
+                          << online::kSimilarityMappingFile << "\n";
+            }
+            else
+                std::cout << training_set.mapping_note << "; trav run maps similarity linearly\n";
             return kExitSuccess;
         }
     }  // namespace

@@ -136,27 +136,30 @@ namespace trav::learning
                     out[static_cast<std::size_t>(k) * plane + i] = row[c][2 - k] * kInv255;
             }
         }
-        if (config_.channels == InputChannels::RgbAndGeometry)
+        const cv::Mat geom = readImage((dir / "bev_geom" / file).string(), CV_16U, 4, config_);
+        at::Tensor observed = at::empty({rows, cols}, at::kBool);
+        bool *seen = observed.data_ptr<bool>();
+        const bool geometry = config_.channels == InputChannels::RgbAndGeometry;
+        for (int r = 0; r < rows; ++r)
         {
-            const cv::Mat geom = readImage((dir / "bev_geom" / file).string(), CV_16U, 4, config_);
-            for (int r = 0; r < rows; ++r)
+            const auto *row = geom.ptr<cv::Vec<std::uint16_t, 4>>(r);
+            for (int c = 0; c < cols; ++c)
             {
-                const auto *row = geom.ptr<cv::Vec<std::uint16_t, 4>>(r);
-                for (int c = 0; c < cols; ++c)
-                {
-                    const std::size_t i = static_cast<std::size_t>(r) * static_cast<std::size_t>(cols) + static_cast<std::size_t>(c);
-                    const auto &v = row[c];
-                    const auto height = [](std::uint16_t code) {
-                        return static_cast<float>((static_cast<int>(code) - kGeomHeightOffset) / kGeomMillimetresPerMetre);
-                    };
-                    // OpenCV channels 2, 1, 0 = PNG R, G, B = height_max, height_min, height_mean; 3 = flags | density.
-                    out[3 * plane + i] = height(v[2]);
-                    out[4 * plane + i] = height(v[1]);
-                    out[5 * plane + i] = height(v[0]);
-                    out[6 * plane + i] = std::log1p(static_cast<float>(v[3] & kGeomDensityMask));
-                    out[7 * plane + i] = (v[3] & kGeomObservedBit) != 0 ? 1.0f : 0.0f;
-                    out[8 * plane + i] = (v[3] & kGeomColouredBit) != 0 ? 1.0f : 0.0f;
-                }
+                const std::size_t i = static_cast<std::size_t>(r) * static_cast<std::size_t>(cols) + static_cast<std::size_t>(c);
+                const auto &v = row[c];
+                seen[i] = (v[3] & kGeomObservedBit) != 0;
+                if (!geometry)
+                    continue;
+                const auto height = [](std::uint16_t code) {
+                    return static_cast<float>((static_cast<int>(code) - kGeomHeightOffset) / kGeomMillimetresPerMetre);
+                };
+                // OpenCV channels 2, 1, 0 = PNG R, G, B = height_max, height_min, height_mean; 3 = flags | density.
+                out[3 * plane + i] = height(v[2]);
+                out[4 * plane + i] = height(v[1]);
+                out[5 * plane + i] = height(v[0]);
+                out[6 * plane + i] = std::log1p(static_cast<float>(v[3] & kGeomDensityMask));
+                out[7 * plane + i] = seen[i] ? 1.0f : 0.0f;
+                out[8 * plane + i] = (v[3] & kGeomColouredBit) != 0 ? 1.0f : 0.0f;
             }
         }
         const std::string label_path = (dir / "labels" / file).string();
@@ -175,7 +178,7 @@ namespace trav::learning
                 labels[static_cast<std::size_t>(r) * static_cast<std::size_t>(cols) + static_cast<std::size_t>(c)] = v;
             }
         }
-        return {input, label};
+        return {input, label, observed};
     }
 
     DatasetSplit BevDataset::splitByTime(double train_fraction) const

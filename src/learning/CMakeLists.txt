@@ -63,6 +63,12 @@ else()
   target_compile_options(trav_learning PRIVATE -Wall -Wextra -Wno-unused-parameter)
 endif()
 
+# Parsing LibTorch's headers is half of each file's compile time (13 of 25 s for TraversabilityNet.cpp):
+# parse them once for the target. -DTRAV_PRECOMPILE_HEADERS=OFF checks that every file includes what it uses.
+if(NOT DEFINED TRAV_PRECOMPILE_HEADERS OR TRAV_PRECOMPILE_HEADERS)
+  target_precompile_headers(trav_learning PRIVATE <ATen/ATen.h> <torch/nn/module.h>)
+endif()
+
 if(NOT TRAV_LEARNING_STANDALONE)
   set(TRAV_EXPORTED_TARGETS ${TRAV_EXPORTED_TARGETS} trav_learning PARENT_SCOPE)
 endif()

@@ -211,7 +211,7 @@ namespace trav::learning
             net->train();
             for (std::int64_t b = 0; b < steps_per_epoch; ++b)
             {
-                std::vector<at::Tensor> inputs, labels;
+                std::vector<at::Tensor> inputs, labels, observed;
                 for (std::size_t i = static_cast<std::size_t>(b) * static_cast<std::size_t>(config_.batch_size);
                      i < std::min(order.size(), static_cast<std::size_t>(b + 1) * static_cast<std::size_t>(config_.batch_size)); ++i)
                 {
@@ -221,14 +221,17 @@ namespace trav::learning
                         sample.label = regionLabels(sample.input.slice(0, 0, 3), sample.label, regions);
                     inputs.push_back(sample.input);
                     labels.push_back(sample.label);
+                    observed.push_back(sample.observed);
                 }
                 const at::Tensor input = at::stack(inputs).to(device);
                 const at::Tensor label = at::stack(labels).reshape({-1});
+                const at::Tensor seen = at::stack(observed).reshape({-1});
                 const at::Tensor features = net->forward(input).permute({0, 2, 3, 1}).reshape({-1, d});
                 const int most = config_.loss.pixels_per_class;
                 const at::Tensor z_trav = samplePixels(features, label.eq(kLabelTraversable), most, generator);
                 const at::Tensor z_untrav = samplePixels(features, label.eq(kLabelNonTraversable), most, generator);
-                const at::Tensor z_unlabel = samplePixels(features, label.eq(kLabelUnlabelled), most, generator);
+                const at::Tensor z_unlabel = samplePixels(features, label.eq(kLabelUnlabelled).logical_and(seen), most,
+                                                           generator);  // observed cells only
                 queue_trav.push(z_trav);
                 queue_untrav.push(z_untrav);
                 const bool prototype_terms = terms.use_cluster || terms.use_unlabel;

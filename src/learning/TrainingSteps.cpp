@@ -6,7 +6,7 @@
 
 namespace trav::learning
 {
-    /// Flips / turns (image and label together) and colour jitter (RGB only, coloured cells only).
+    /// Flips / turns (image, label and observed mask together) and colour jitter (RGB only, coloured cells only).
     void augment(BevSample &sample, const AugmentationConfig &a, std::mt19937_64 &rng)
     {
         std::uniform_real_distribution<double> unit(0.0, 1.0);
@@ -14,11 +14,13 @@ namespace trav::learning
         {
             sample.input = at::flip(sample.input, {2});
             sample.label = at::flip(sample.label, {1});
+            sample.observed = at::flip(sample.observed, {1});
         }
         if (a.flips && unit(rng) < 0.5)
         {
             sample.input = at::flip(sample.input, {1});
             sample.label = at::flip(sample.label, {0});
+            sample.observed = at::flip(sample.observed, {0});
         }
         if (a.rotations)
         {
@@ -28,6 +30,7 @@ namespace trav::learning
             {
                 sample.input = at::rot90(sample.input, turns, {1, 2});
                 sample.label = at::rot90(sample.label, turns, {0, 1});
+                sample.observed = at::rot90(sample.observed, turns, {0, 1});
             }
         }
         if (a.brightness > 0.0 || a.contrast > 0.0)
@@ -44,6 +47,7 @@ namespace trav::learning
         }
         sample.input = sample.input.contiguous();
         sample.label = sample.label.contiguous();
+        sample.observed = sample.observed.contiguous();
     }
 
     /// Up to `most` rows of `features` [P, D] where `mask` [P] holds, drawn without replacement.

@@ -53,20 +53,6 @@ namespace trav::online
         }
     }  // namespace
 
-    std::string SimilarityMapping::validate() const
-    {
-        if (!(zero_at >= -1.0 && zero_at < one_at && one_at <= 1.0))
-            return "mapping: need -1 <= zero_at < one_at <= 1 (got zero_at " + std::to_string(zero_at) + ", one_at " +
-                   std::to_string(one_at) + ")";
-        return {};
-    }
-
-    float SimilarityMapping::operator()(float similarity) const
-    {
-        const double t = (similarity - zero_at) / (one_at - zero_at);
-        return static_cast<float>(std::clamp(t, 0.0, 1.0));
-    }
-
     std::string CostLayerOptions::validate() const
     {
         if (std::string problem = bev.validate(); !problem.empty())
@@ -232,7 +218,8 @@ namespace trav::online
         result.prototypes = bank_.size();
         result.timings.prototypes_ms = millisecondsSince(stage);
 
-        // T: similarity to the queue, mapped to [0, 1]; unobserved cells 0 (and unknown in the map).
+        // T: similarity to the queue, mapped to [0, 1]; unobserved cells 0 (and unknown in the map). With an empty
+        // queue nothing is known to be traversable yet: the cells stay unknown, not 0 (which would be lethal).
         stage = Clock::now();
         result.traversability = cv::Mat::zeros(image.observed.size(), CV_32F);
         if (!bank_.empty())
@@ -253,7 +240,8 @@ namespace trav::online
             }
         }
         else
-            result.notes.push_back("no prototype yet: every observed cell has T = 0 until the wheels touch observed ground");
+            result.notes.push_back("no prototype yet: observed cells are unknown (sure obstacles excepted) until the "
+                                   "wheels touch observed ground");
         result.timings.traversability_ms = millisecondsSince(stage);
 
         // Sure obstacles of this frame win over similarity (only with a pose: the detector accumulates its
@@ -264,15 +252,18 @@ namespace trav::online
             stage = Clock::now();
             const cv::Mat obstacles = sure_obstacles.get();  // rethrows what the detector threw
             result.timings.obstacles_wait_ms = millisecondsSince(stage);
-            obstacles.copyTo(result.lethal, image.observed);
+            // Every sure obstacle, also where the fused BEV has no return (the detector keeps its own occupancy
+            // map): masked by the BEV, such a cell would be unknown, which a planner may cross at a cost.
+            obstacles.copyTo(result.lethal);
             result.traversability.setTo(0.0F, result.lethal);
         }
+        result.known = bank_.empty() ? result.lethal.clone() : (result.observed | result.lethal);
 
         stage = Clock::now();
         if (frame.T_odom_vehicle && publish_)
         {
             auto map = std::make_shared<const TraversabilityMap>(projectToOdom(
-                result.traversability, result.observed, result.lethal, image.geometry, *frame.T_odom_vehicle,
+                result.traversability, result.known, result.lethal, image.geometry, *frame.T_odom_vehicle,
                 options_.map));
             publish_(std::move(map), frame.stamp);
             result.published = true;

@@ -97,9 +97,12 @@ namespace trav::sim
             return radiance;
         }
 
-        /// Exposure, gamma, sensor noise and quantisation to 8-bit BGR.
-        cv::Mat develop(const cv::Mat &radiance, double exposure, double noise_sigma, std::uint64_t seed)
+        /// Exposure, white balance (gains R, G, B), gamma, sensor noise and quantisation to 8-bit BGR.
+        cv::Mat develop(const cv::Mat &radiance, double exposure, const Eigen::Vector3d &white_balance,
+                        double noise_sigma, std::uint64_t seed)
         {
+            const double gain[3] = {exposure * white_balance.z(), exposure * white_balance.y(),
+                                    exposure * white_balance.x()};  // B, G, R: the radiance's channel order
             cv::Mat image(radiance.rows, radiance.cols, CV_8UC3);
             detail::Random random(detail::streamSeed(seed, 23));
             for (int j = 0; j < radiance.rows; ++j)
@@ -109,7 +112,7 @@ namespace trav::sim
                 for (int i = 0; i < radiance.cols; ++i)
                     for (int k = 0; k < 3; ++k)
                     {
-                        const double linear = std::clamp(static_cast<double>(in[i][k]) * exposure, 0.0, 1.0);
+                        const double linear = std::clamp(static_cast<double>(in[i][k]) * gain[k], 0.0, 1.0);
                         const double value = 255.0 * std::pow(linear, 1.0 / kGamma) + noise_sigma * random.normal();
                         out[i][k] = static_cast<std::uint8_t>(std::clamp(std::lround(value), 0L, 255L));
                     }
@@ -145,9 +148,19 @@ namespace trav::sim
             return "render_scale: must lie in (0, 1], got " + std::to_string(render_scale);
         if (!std::isfinite(exposure) || exposure <= 0.0)
             return "exposure: must be > 0, got " + std::to_string(exposure);
+        if (!white_balance.allFinite() || (white_balance.array() <= 0.0).any())
+            return "white_balance: every gain must be > 0, got " + std::to_string(white_balance.x()) + ", " +
+                   std::to_string(white_balance.y()) + ", " + std::to_string(white_balance.z());
         if (!std::isfinite(noise_sigma) || noise_sigma < 0.0)
             return "noise_sigma: must be >= 0, got " + std::to_string(noise_sigma);
         return detail::rigidProblem("T_vehicle_camera", T_vehicle_camera);
+    }
+
+    void CameraOptions::setHorizontalFieldOfView(double degrees)
+    {
+        if (!(degrees > 0.0 && degrees < 180.0))
+            throw InputError("camera field of view: must lie in (0, 180) deg, got " + std::to_string(degrees));
+        fx = fy = 0.5 * width / std::tan(0.5 * degrees * kDegree);
     }
 
     drive::CameraModel cameraModel(const CameraOptions &camera, const LidarOptions &lidar)
@@ -172,6 +185,7 @@ namespace trav::sim
         cv::Mat radiance = castRays(world, T_world_camera, options, cols, rows, seed);
         if (cols != options.width || rows != options.height)
             cv::resize(radiance, radiance, cv::Size(options.width, options.height), 0.0, 0.0, cv::INTER_LINEAR);
-        return develop(radiance, world.lighting().exposure * options.exposure, options.noise_sigma, seed);
+        return develop(radiance, world.lighting().exposure * options.exposure, options.white_balance,
+                       options.noise_sigma, seed);
     }
 }  // namespace trav::sim

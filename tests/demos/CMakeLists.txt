@@ -17,5 +17,5 @@ endif()
 
 # trav reproduce --quick end to end: one process (~1 min in Release; TRAV_SLOW_TESTS, off under ASan).
 if(TARGET trav_online AND TRAV_SLOW_TESTS)
-  trav_add_test(trav_reproduce_tests WHOLE SOURCES ReproduceTest.cpp LIBS trav_app)
+  trav_add_test(trav_reproduce_tests WHOLE SECONDS 60 SOURCES ReproduceTest.cpp LIBS trav_app)
 endif()

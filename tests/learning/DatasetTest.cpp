@@ -71,6 +71,30 @@ namespace trav::learning
         fs::remove_all(dir);
     }
 
+    // The observed mask comes from bev_geom's flag whatever the input channels (eq. 9-11 use observed cells only).
+    TEST(BevDataset, ReadsTheObservedMaskForEveryInputLayout)
+    {
+        const std::string dir = test::writeSyntheticBevFolder(test::freshDir("dataset_observed"), 3, 16, 1);
+        cv::Mat geom = cv::imread(dir + "/bev_geom/000001.png", cv::IMREAD_UNCHANGED);
+        geom.at<cv::Vec<std::uint16_t, 4>>(5, 6)[3] = 0x4000 | 3;  // coloured, density 3, not observed
+        geom.at<cv::Vec<std::uint16_t, 4>>(7, 8)[3] = 0x8000;      // observed, nothing else
+        cv::imwrite(dir + "/bev_geom/000001.png", geom);
+        for (const InputChannels channels : {InputChannels::Rgb, InputChannels::RgbAndGeometry})
+        {
+            const BevSample s = BevDataset({dir}, config(16, channels)).load(1);
+            ASSERT_EQ(s.observed.sizes(), (at::IntArrayRef{16, 16}));
+            ASSERT_EQ(s.observed.scalar_type(), at::kBool);
+            EXPECT_FALSE(s.observed[5][6].item<bool>());
+            EXPECT_TRUE(s.observed[7][8].item<bool>());
+            std::int64_t expected = 0;
+            for (int r = 0; r < 16; ++r)
+                for (int c = 0; c < 16; ++c)
+                    expected += (geom.at<cv::Vec<std::uint16_t, 4>>(r, c)[3] & 0x8000) != 0 ? 1 : 0;
+            EXPECT_EQ(s.observed.sum().item<std::int64_t>(), expected);
+        }
+        fs::remove_all(dir);
+    }
+
     TEST(BevDataset, NamesTheFileOfEveryError)
     {
         const std::string dir = test::writeSyntheticBevFolder(test::freshDir("dataset_errors"), 4, 16, 2);

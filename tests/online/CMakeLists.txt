@@ -4,13 +4,14 @@ if(NOT TARGET trav_online)
 endif()
 trav_add_test(trav_online_tests
   SOURCES PrototypeBankTest.cpp OdomMapProjectionTest.cpp CostLayerTest.cpp AllocatorTuningTest.cpp
+    SimilarityMappingTest.cpp
   LIBS trav::online trav::plugin trav::sim)
 target_include_directories(trav_online_tests PRIVATE ${PROJECT_SOURCE_DIR}/src/online)  # SimilarityKernel.h
 
 # Training and adaptation on generated drives: one process for the whole suite, which trains once
-# (~2.5 min in Release; TRAV_SLOW_TESTS).
+# (~3.7 min in Release; TRAV_SLOW_TESTS).
 if(TRAV_SLOW_TESTS)
-  trav_add_test(trav_generated_drive_learning_tests WHOLE
+  trav_add_test(trav_generated_drive_learning_tests WHOLE SECONDS 220
     SOURCES GeneratedDriveLearningTest.cpp
     LIBS trav::online trav::dataset trav::eval trav::sim)
 endif()

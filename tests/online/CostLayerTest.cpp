@@ -64,17 +64,15 @@ namespace trav::online
                                           });
             CostLayerFrame last;
             for (const drive::Frame &frame : drive.frames())
-            {
                 last = costs.update(liveFrameFromDrive(drive, frame));
-                std::cout << frame.stem << ": " << cv::countNonZero(last.wheel_cells) << " wheel cells, "
-                          << last.prototypes << " prototypes, " << last.timings.total_ms << " ms (obstacles " << last.timings.obstacles_ms << ", bev " << last.timings.bev_ms << ", inference " << last.timings.inference_ms << ")\n";
-            }
             ASSERT_NE(layer.latest(), nullptr);
             EXPECT_EQ(layer.latest()->version, drive.frames().size());
             EXPECT_DOUBLE_EQ(layer.latest()->stamp, drive.frames().back().stamp);
             EXPECT_TRUE(last.published);
             EXPECT_GE(last.prototypes, 1u);
             EXPECT_GT(cv::countNonZero(last.observed), 100);
+            // With a prototype, T is defined wherever the BEV observed the ground, and on every sure obstacle.
+            EXPECT_EQ(cv::countNonZero(last.known), cv::countNonZero(last.observed | last.lethal));
             double low = 0, high = 0;
             cv::minMaxLoc(last.traversability, &low, &high);
             EXPECT_GE(low, 0.0);
@@ -87,6 +85,41 @@ namespace trav::online
             const Eigen::Isometry3d pose = *drive.poses().poseAt(drive.frames().back().stamp);
             const TraversabilityMap &map = *layer.latest()->map;
             EXPECT_TRUE(map.geometry().contains(pose.translation().head<2>()));
+        }
+
+        // Until the queue holds a prototype the layer knows no traversable terrain: the published map and `known`
+        // hold the sure obstacles only (T = 0, lethal); every other cell is unknown, not 0. An empty Fixed bank
+        // never learns, so every frame of the drive is in that state.
+        TEST_F(CostLayerTest, BeforeTheFirstPrototypeOnlySureObstaclesAreKnown)
+        {
+            const drive::Drive drive = drive::Drive::open(file("drive"));
+            PrototypeBankOptions never_learns;
+            never_learns.mode = PrototypeMode::Fixed;
+            std::shared_ptr<const TraversabilityMap> published;
+            TraversabilityCostLayer costs(drive.spec(), learning::TraversabilityModel::load(file("model")), options(),
+                                          PrototypeBank(8, never_learns),
+                                          [&](std::shared_ptr<const TraversabilityMap> map, double) { published = map; });
+            std::size_t obstacle_frames = 0;
+            for (const drive::Frame &frame : drive.frames())
+            {
+                const CostLayerFrame result = costs.update(liveFrameFromDrive(drive, frame));
+                ASSERT_EQ(result.prototypes, 0u);
+                ASSERT_TRUE(result.published);
+                EXPECT_GT(cv::countNonZero(result.observed), 100) << frame.stem;
+                EXPECT_EQ(cv::countNonZero(result.known != result.lethal), 0) << frame.stem;
+                obstacle_frames += cv::countNonZero(result.lethal) > 0 ? 1 : 0;
+                const GridGeometry &grid = published->geometry();
+                std::size_t known_cells = 0;
+                for (int y = 0; y < grid.sizeY(); ++y)
+                    for (int x = 0; x < grid.sizeX(); ++x)
+                        if (published->observed({x, y}))
+                        {
+                            ++known_cells;
+                            EXPECT_TRUE(published->lethal({x, y})) << frame.stem << " cell " << x << ", " << y;
+                        }
+                EXPECT_EQ(known_cells == 0, cv::countNonZero(result.lethal) == 0) << frame.stem;
+            }
+            EXPECT_GT(obstacle_frames, 0u);  // the drive has obstacles: the case is not vacuous
         }
 
         TEST_F(CostLayerTest, FramesWithoutPosePointsOrCameraAreHandledAndReported)
@@ -189,22 +222,6 @@ namespace trav::online
             EXPECT_EQ(kept.without_observed_neighbourhood, 0);
             EXPECT_GT(all.without_observed_neighbourhood, 0);
             EXPECT_EQ(kept.cells, all.cells - all.without_observed_neighbourhood);
-        }
-
-        TEST(SimilarityMapping, IsMonotoneAndClamped)
-        {
-            SimilarityMapping mapping;
-            EXPECT_FLOAT_EQ(mapping(-0.5F), 0.0F);
-            EXPECT_FLOAT_EQ(mapping(0.25F), 0.25F);
-            EXPECT_FLOAT_EQ(mapping(1.0F), 1.0F);
-            mapping.zero_at = 0.5;
-            EXPECT_FLOAT_EQ(mapping(0.75F), 0.5F);
-            float previous = -1.0F;
-            for (float s = -1.0F; s <= 1.0F; s += 0.01F)
-            {
-                EXPECT_GE(mapping(s), previous);
-                previous = mapping(s);
-            }
         }
     }  // namespace
 }  // namespace trav::online

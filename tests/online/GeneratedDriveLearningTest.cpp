@@ -216,7 +216,7 @@ namespace trav::online
         {
             ASSERT_FALSE(training().diverged) << training().message;
             sim::simulateDrive(driveOptions(kSwitchDriveFrames), file("switch_drive"));
-            const PrototypeBank fixed = trainingPrototypes(file("model"), {file("data")});
+            const PrototypeBank fixed = trainingPrototypes(file("model"), {file("data")}).bank;
             ASSERT_EQ(fixed.options().mode, PrototypeMode::Fixed);
             const SwitchScore fixed_score = scoreAfterSwitch(file("switch_drive"), file("model"), fixed);
             // Adaptive starts from the same training-set prototypes and keeps learning from the wheels (the only

@@ -2,6 +2,7 @@
 
 #include "trav/sim/Sensors.h"
 
+#include <algorithm>
 #include <cmath>
 
 namespace trav::sim::test
@@ -192,5 +193,51 @@ namespace trav::sim::test
         bad = CameraOptions{};
         bad.name = "front camera";
         EXPECT_NE(bad.validate().find("name"), std::string::npos);
+    }
+
+    // White balance scales each channel's linear radiance before gamma: with a red gain of 2 and no noise, every
+    // pixel's red code is that of twice the radiance (saturating), green and blue are unchanged.
+    TEST(Camera, WhiteBalanceScalesEachChannelBeforeGamma)
+    {
+        CameraOptions camera;
+        camera.width = 64;
+        camera.height = 40;
+        camera.fx = camera.fy = 40.0;
+        camera.render_scale = 1.0;
+        camera.noise_sigma = 0.0;
+        const Eigen::Isometry3d T_world_camera =
+            Eigen::Isometry3d(Eigen::Translation3d(0.0, 0.0, 0.0)) * camera.T_vehicle_camera;
+        const cv::Mat neutral = renderCamera(flatWorld(), T_world_camera, camera, 5);
+        camera.white_balance = Eigen::Vector3d(2.0, 1.0, 1.0);
+        const cv::Mat warm = renderCamera(flatWorld(), T_world_camera, camera, 5);
+        int brighter = 0;
+        for (int r = 0; r < neutral.rows; ++r)
+            for (int c = 0; c < neutral.cols; ++c)
+            {
+                const cv::Vec3b a = neutral.at<cv::Vec3b>(r, c), b = warm.at<cv::Vec3b>(r, c);
+                ASSERT_EQ(a[0], b[0]);  // blue
+                ASSERT_EQ(a[1], b[1]);  // green
+                const double linear = std::pow(a[2] / 255.0, 2.2);
+                const double expected = 255.0 * std::pow(std::min(1.0, 2.0 * linear), 1.0 / 2.2);
+                EXPECT_NEAR(b[2], expected, 2.5) << r << ", " << c;  // the neutral code is itself rounded
+                brighter += b[2] > a[2] ? 1 : 0;
+            }
+        EXPECT_GT(brighter, neutral.rows * neutral.cols / 2);
+        camera.white_balance = Eigen::Vector3d(1.0, 0.0, 1.0);
+        EXPECT_NE(camera.validate().find("white_balance"), std::string::npos);
+        camera.white_balance = Eigen::Vector3d(1.0, 1.0, std::nan(""));
+        EXPECT_NE(camera.validate().find("white_balance"), std::string::npos);
+    }
+
+    TEST(Camera, FieldOfViewSetsTheFocalLength)
+    {
+        CameraOptions camera;
+        camera.width = 640;
+        camera.setHorizontalFieldOfView(90.0);
+        EXPECT_NEAR(camera.fx, 320.0, 1e-9);
+        EXPECT_NEAR(camera.fy, 320.0, 1e-9);
+        EXPECT_THROW(camera.setHorizontalFieldOfView(180.0), InputError);
+        EXPECT_THROW(camera.setHorizontalFieldOfView(0.0), InputError);
+        EXPECT_THROW(camera.setHorizontalFieldOfView(std::nan("")), InputError);
     }
 }  // namespace trav::sim::test

@@ -3,7 +3,8 @@
 /// \brief Reads what `trav bev --drive D --out O` writes, for training:
 /// - `O/index.csv`: a header row naming the columns; `stem` and `stamp` [s] are read by name, others ignored;
 /// - `O/bev_rgb/<stem>.png`: 8-bit, 3 channels (OpenCV's B, G, R order);
-/// - `O/bev_geom/<stem>.png`: 16-bit, 4 channels, the layout of include/trav/bev/BevFiles.h, decoded here
+/// - `O/bev_geom/<stem>.png` (read for every input layout: it holds the observed flag): 16-bit, 4 channels, the
+///   layout of include/trav/bev/BevFiles.h, decoded here
 ///   again (trav::learning does not link trav::bev): the constants are duplicated in
 ///   src/learning/BevDataset.cpp (kGeom*), keep them equal to BevFiles.h's;
 /// - `O/labels/<stem>.png`: 8-bit, 1 channel: 255 traversable, 0 non-traversable, 128 unlabelled.
@@ -38,6 +39,10 @@ namespace trav::learning
     {
         at::Tensor input;  ///< [C, H, W] float (NetworkConfig::channels)
         at::Tensor label;  ///< [H, W] uint8: kLabelTraversable / kLabelNonTraversable / kLabelUnlabelled
+        /// \brief [H, W] bool: the cells the BEV observed (bev_geom's observed flag, read whatever the input
+        /// channels). Eq. 9-11's unlabelled set is the observed unlabelled cells: an unobserved cell has no
+        /// terrain to align.
+        at::Tensor observed;
     };
 
     /// \brief Frame indices of a time-ordered split.

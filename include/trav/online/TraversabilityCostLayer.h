@@ -17,6 +17,7 @@
 #include "trav/learning/TraversabilityModel.h"
 #include "trav/online/OdomMapProjection.h"
 #include "trav/online/PrototypeBank.h"
+#include "trav/online/SimilarityMapping.h"
 
 #include <Eigen/Geometry>
 #include <opencv2/core.hpp>
@@ -32,22 +33,12 @@
 
 namespace trav::online
 {
-    /// \brief The documented, monotone rule from cosine similarity s in [-1, 1] to traversability T in [0, 1]:
-    /// T = clamp((s - zero_at) / (one_at - zero_at), 0, 1). The defaults (0, 1) read "orthogonal or opposite
-    /// to everything driven on" as 0 and "equal to a prototype" as 1.
-    struct SimilarityMapping
-    {
-        double zero_at = 0.0;  ///< similarity mapped to T = 0, in [-1, one_at)
-        double one_at = 1.0;   ///< similarity mapped to T = 1, in (zero_at, 1]
-        std::string validate() const;
-        float operator()(float similarity) const;
-    };
-
     /// \brief Everything the cost layer does, with the paper's values.
     struct CostLayerOptions
     {
         bev::BevOptions bev;
         PrototypeBankOptions prototypes;
+        /// \brief Similarity -> T. `trav run` uses the model's fitted one (`similarity_mapping.json`) when present.
         SimilarityMapping mapping;
         /// \brief Applied to T after `mapping` (before the obstacle override) when set: a calibration fitted on
         /// an earlier run's self-supervised labels (`trav calibrate`, eval::fitIsotonicCalibration).
@@ -108,8 +99,12 @@ namespace trav::online
     struct CostLayerFrame
     {
         cv::Mat bev_rgb;         ///< CV_8UC3 BEV layout: the BEV's colour (for pictures)
-        cv::Mat traversability;  ///< CV_32F BEV layout: T in [0, 1] where observed, 0 elsewhere
-        cv::Mat observed;        ///< CV_8UC1: 255 observed
+        cv::Mat traversability;  ///< CV_32F BEV layout: T in [0, 1] where `known`, 0 elsewhere
+        cv::Mat observed;        ///< CV_8UC1: 255 where the BEV observed the ground
+        /// \brief CV_8UC1: 255 where T is defined, what the published map marks observed: every observed cell
+        /// once the queue holds a prototype; before that (the vehicle has not yet driven on observed ground, so
+        /// the layer knows no traversable terrain) only the sure obstacles, at T = 0, and the rest is unknown.
+        cv::Mat known;
         cv::Mat lethal;          ///< CV_8UC1: 255 where a sure obstacle overrode T
         cv::Mat wheel_cells;     ///< CV_8UC1: 255 under the wheel tracks used this frame
         std::size_t prototypes = 0;     ///< queue size after the update

@@ -69,7 +69,14 @@ namespace trav::sim
         /// in (0, 1]; 1 = one ray per pixel.
         double render_scale = 0.5;
         double exposure = 1.0;     ///< multiplies the scenario's exposure, > 0
+        /// \brief Gains of the R, G, B channels on the linear radiance, before gamma (a camera's white balance;
+        /// (1, 1, 1) is neutral), each finite and > 0.
+        Eigen::Vector3d white_balance = Eigen::Vector3d::Ones();
         double noise_sigma = 1.5;  ///< Gaussian sensor noise [8-bit grey levels], >= 0
+
+        /// \brief fx = fy for a horizontal field of view `degrees` over `width` [deg], in (0, 180).
+        /// \throws InputError outside that range.
+        void setHorizontalFieldOfView(double degrees);
         /// \brief Camera frame (OpenCV: z forward, x right, y down) -> vehicle frame: 1.9 m ahead of the rear
         /// axle, 1.6 m up, pitched 6 deg down. T_camera_lidar in drive.yaml follows from it and
         /// LidarOptions::T_vehicle_lidar.
@@ -86,8 +93,8 @@ namespace trav::sim
     drive::CameraModel cameraModel(const CameraOptions &camera, const LidarOptions &lidar);
 
     /// \brief Renders the camera at `T_world_camera` (camera frame as OpenCV's): one ray per (downsampled)
-    /// pixel, Lambert shading under the world's sun plus ambient, sky for misses, haze, exposure, sensor
-    /// noise drawn from `seed`, gamma 2.2. \return a CV_8UC3 BGR image of width x height.
+    /// pixel, Lambert shading under the world's sun plus ambient, sky for misses, haze, exposure, white
+    /// balance, sensor noise drawn from `seed`, gamma 2.2. \return a CV_8UC3 BGR image of width x height.
     /// \throws InputError for invalid options.
     cv::Mat renderCamera(const World &world, const Eigen::Isometry3d &T_world_camera, const CameraOptions &options,
                          std::uint64_t seed);
