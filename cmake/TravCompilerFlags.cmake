@@ -19,3 +19,20 @@ if(TRAV_TSAN)
   add_compile_options(-fsanitize=thread -fno-omit-frame-pointer)
   add_link_options(-fsanitize=thread)
 endif()
+
+# trav_precompile_libtorch(TARGET SOURCE...): LibTorch's ATen/ATen.h precompiled once for the listed files of
+# TARGET (those that include it, directly or through trav's headers); its other files skip the header. Parsing
+# LibTorch is half of such a file's compile time (13 of 25 s in Release; more under the sanitizers).
+# TRAV_PRECOMPILE_HEADERS=OFF turns it off (and checks that every file includes what it uses).
+function(trav_precompile_libtorch target)
+  if(NOT TRAV_PRECOMPILE_HEADERS)
+    return()
+  endif()
+  target_precompile_headers(${target} PRIVATE <ATen/ATen.h>)
+  get_target_property(sources ${target} SOURCES)
+  foreach(source IN LISTS sources)
+    if(NOT source IN_LIST ARGN)
+      set_source_files_properties(${source} PROPERTIES SKIP_PRECOMPILE_HEADERS ON)
+    endif()
+  endforeach()
+endfunction()

@@ -39,6 +39,11 @@ if(TARGET trav_online)
   target_sources(trav PRIVATE trav/TrainCommand.cpp trav/RunCommand.cpp trav/DriveCommand.cpp
     trav/PredictCommand.cpp trav/ReproduceCommand.cpp)
 endif()
+if(TARGET trav_online)
+  trav_precompile_libtorch(trav_app app/LiveRun.cpp app/ClosedLoopDrive.cpp app/OfflinePrediction.cpp
+    app/Reproduction.cpp)
+  trav_precompile_libtorch(trav trav/TrainCommand.cpp trav/RunCommand.cpp trav/DriveCommand.cpp)
+endif()
 install(TARGETS trav RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 
 # Embedding the plugin in someone else's OMPL code (kept under 40 lines).

@@ -33,8 +33,9 @@ if [ "$QUICK" -eq 0 ]; then
   # The end-to-end tests (TRAV_SLOW_TESTS: training on a generated drive, trav reproduce --quick) run in Release
   # only: under ASan the first took 19 minutes (it passed), and each of their parts (simulator, dataset, trainer,
   # baselines, cost layer, CLI) has its own suite here.
+  # One process per test executable here (TRAV_TEST_PROCESS_PER_EXECUTABLE): a process costs ~0.5 s under ASan.
   build_and_test asan-ubsan "" -DCMAKE_BUILD_TYPE=RelWithDebInfo -DTRAV_SANITIZE=ON \
-    -DTRAV_BUILD_BENCHMARKS=OFF -DTRAV_INSTALL_TEST=OFF -DTRAV_SLOW_TESTS=OFF
+    -DTRAV_BUILD_BENCHMARKS=OFF -DTRAV_INSTALL_TEST=OFF -DTRAV_SLOW_TESTS=OFF -DTRAV_TEST_PROCESS_PER_EXECUTABLE=ON
   export TSAN_OPTIONS="halt_on_error=1:second_deadlock_stack=1:suppressions=$ROOT/tests/tsan.supp"
   # The threaded code: the cost layer's snapshots under concurrent publish and solve, planners on threads, and
   # the live layer updating on its own thread (obstacle detector beside it) while Hybrid-A* plans. Only the

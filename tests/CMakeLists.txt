@@ -4,12 +4,21 @@ include(GoogleTest)
 # Where the real data of ../shared/data lives; tests that need it skip, saying so, when it is absent.
 set(TRAV_SHARED_DATA_DIR "${PROJECT_SOURCE_DIR}/../shared/data" CACHE PATH "shared/data folder for tests")
 
-# trav_add_test(NAME [WHOLE [SECONDS s]] SOURCES... LIBS ...): one gtest executable, its tests discovered into
+# trav_add_test(NAME [WHOLE] [SECONDS s] SOURCES... LIBS ...): one gtest executable, its tests discovered into
 # ctest (WHOLE: one ctest entry that runs every test in one process, for suites whose shared set-up is
-# expensive; SECONDS: about how long it runs, so that `ctest -j` starts it first on a fresh clone, which has no
-# timing history: started last, the 3.7-minute suite ran alone at the end of CI's Release stage).
+# expensive; SECONDS: about how long it runs, so that `ctest -j` starts it (all its tests) first on a fresh
+# clone, which has no timing history: started last, the 3.7-minute suite ran alone at the end of CI's Release
+# stage).
+# TRAV_TEST_PROCESS_PER_EXECUTABLE: every executable is one ctest entry, as WHOLE. Under ASan a process costs
+# about half a second before its first test (ASan's start-up and LibTorch's static registration): ~300 processes
+# of one short test each were a fifth of the ASan job's test time. Off by default: `ctest -R` selects tests.
+option(TRAV_TEST_PROCESS_PER_EXECUTABLE "Register each test executable as one ctest entry (CI's ASan job)" OFF)
+
 function(trav_add_test name)
   cmake_parse_arguments(ARG "WHOLE" "SECONDS" "SOURCES;LIBS" ${ARGN})
+  if(TRAV_TEST_PROCESS_PER_EXECUTABLE)
+    set(ARG_WHOLE ON)
+  endif()
   add_executable(${name} ${ARG_SOURCES})
   target_link_libraries(${name} PRIVATE ${ARG_LIBS} GTest::gtest GTest::gtest_main trav_warnings)
   target_include_directories(${name} PRIVATE ${PROJECT_SOURCE_DIR}/tests)
@@ -23,7 +32,11 @@ function(trav_add_test name)
       set_tests_properties(${name} PROPERTIES COST ${ARG_SECONDS})
     endif()
   else()
-    gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
+    set(cost)
+    if(ARG_SECONDS)
+      set(cost COST ${ARG_SECONDS})
+    endif()
+    gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600 ${cost})
   endif()
 endfunction()
 

@@ -19,6 +19,7 @@
 #include <opencv2/imgproc.hpp>
 
 #include <algorithm>
+#include <numeric>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
@@ -227,6 +228,8 @@ namespace trav::app
             for (std::size_t s = 0; s < stages.size(); ++s)
                 stage_ms[s].push_back(values[s]);
             summary.prototypes.push_back(result.prototypes);
+            summary.coverage.push_back(static_cast<double>(cv::countNonZero(result.observed)) /
+                                       static_cast<double>(result.observed.total()));
             summary.published += result.published ? 1 : 0;
             for (const std::string &note : result.notes)
                 notes.push_back(frame.stem + ": " + note);
@@ -328,6 +331,11 @@ namespace trav::app
         run["timings"] = timings;
         run["frames_per_second"] = summary.frames_per_second;
         run["prototypes"] = summary.prototypes;
+        run["coverage"] = {{"mean", summary.coverage.empty() ? 0.0
+                                                             : std::accumulate(summary.coverage.begin(), summary.coverage.end(), 0.0) /
+                                                                   static_cast<double>(summary.coverage.size())},
+                           {"median", percentile(summary.coverage, 0.5)},
+                           {"definition", "observed cells / BEV cells, per frame"}};
         const auto finite = [](double v) { return std::isfinite(v) ? nlohmann::ordered_json(v) : nlohmann::ordered_json(); };
         run["memory"] = {{"rss_mib_after_first_frame", finite(summary.rss_mib_after_first_frame)},
                          {"rss_mib_at_end", finite(summary.rss_mib_at_end)},

@@ -68,6 +68,7 @@ namespace trav::app
         std::vector<StageTiming> timings;   ///< per stage and "end_to_end"
         double frames_per_second = 0.0;     ///< frames / sum of end-to-end times
         std::vector<std::size_t> prototypes;  ///< the queue size after each frame
+        std::vector<double> coverage;  ///< per frame: observed cells / BEV cells
         /// \brief Resident set size of the process [MiB] after the first frame, after the last, and the largest
         /// seen after any frame (NaN where /proc is unavailable): memory must stay flat over a long drive.
         double rss_mib_after_first_frame = 0.0;

@@ -67,6 +67,11 @@ namespace trav::app
                 preview.save(preview_path);
             std::cout << "trav bev: " << summary.frames.size() << " frames -> " << cli.out
                       << " (bev_rgb/, bev_geom/, labels/, index.csv, dataset.json, preview.png)\n";
+            double coverage = 0.0;
+            for (const dataset::DatasetFrame &frame : summary.frames)
+                coverage += static_cast<double>(frame.observed_cells) /
+                            (static_cast<double>(options.bev.rows) * options.bev.cols * static_cast<double>(summary.frames.size()));
+            std::cout << "BEV coverage: " << coverage << " of the cells observed (mean over the frames)\n";
             printPrecision(summary);
             return kExitSuccess;
         }

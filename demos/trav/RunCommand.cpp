@@ -48,6 +48,10 @@ namespace trav::app
                 std::printf("  plans: %zu of %zu frames solved\n", summary.plans_solved, summary.plans_tried);
             std::printf("  resident memory: %.0f MiB after the first frame, %.0f MiB at the end (peak %.0f MiB)\n",
                         summary.rss_mib_after_first_frame, summary.rss_mib_at_end, summary.rss_mib_peak);
+            double coverage = 0.0;
+            for (const double c : summary.coverage)
+                coverage += c / static_cast<double>(summary.coverage.size());
+            std::printf("  BEV coverage: %.3f of the cells observed (mean over the frames)\n", coverage);
             std::printf("  prototypes at the end: %zu; outputs in %s\n",
                         summary.prototypes.empty() ? 0 : summary.prototypes.back(), cli.options.out.c_str());
             return kExitSuccess;

@@ -9,6 +9,7 @@
 #include <nlohmann/json.hpp>
 
 #include <algorithm>
+#include <numeric>
 #include <chrono>
 #include <filesystem>
 #include <fstream>
@@ -104,10 +105,12 @@ namespace trav::dataset
 
         std::string summaryJson(const DatasetSummary &summary, const DatasetOptions &options)
         {
-            std::vector<double> bev_ms, labels_ms;
+            std::vector<double> bev_ms, labels_ms, coverage;
             std::size_t with_pose = 0, scored = 0;
+            const double cells = static_cast<double>(options.bev.rows) * static_cast<double>(options.bev.cols);
             for (const DatasetFrame &frame : summary.frames)
             {
+                coverage.push_back(static_cast<double>(frame.observed_cells) / cells);
                 bev_ms.push_back(frame.bev_ms);
                 labels_ms.push_back(frame.labels_ms);
                 with_pose += frame.has_pose ? 1 : 0;
@@ -121,6 +124,12 @@ namespace trav::dataset
                 {"bev", {{"rows", options.bev.rows}, {"cols", options.bev.cols}, {"resolution", options.bev.resolution}}},
                 {"truth", toString(summary.truth)},
                 {"timings_ms", {{"bev_median", median(bev_ms)}, {"labels_median", median(labels_ms)}}},
+                // Every cell of the standard BEV lies within the fusion's crop radius (and the sensor's range), so
+                // observed / all cells is the share of the terrain within range that the BEV holds.
+                {"coverage", {{"mean", coverage.empty() ? 0.0 : std::accumulate(coverage.begin(), coverage.end(), 0.0) /
+                                                                  static_cast<double>(coverage.size())},
+                              {"median", median(coverage)},
+                              {"definition", "observed cells / BEV cells, per frame"}}},
             };
             if (summary.truth != TruthSource::None)
                 json["label_precision"] = {{"frames_scored", scored},

@@ -12,9 +12,7 @@ target_link_libraries(trav_online
   PUBLIC trav_learning trav_core trav_bev trav_labels trav_eval opencv_core
   PRIVATE trav_io opencv_imgproc nlohmann_json::nlohmann_json $<BUILD_INTERFACE:trav_warnings>)
 
-if(TRAV_PRECOMPILE_HEADERS)  # as trav_learning; the files without LibTorch are not slowed by it
-  target_precompile_headers(trav_online PRIVATE <ATen/ATen.h>)
-  set_source_files_properties(AllocatorTuning.cpp OdomMapProjection.cpp SimilarityMapping.cpp PROPERTIES SKIP_PRECOMPILE_HEADERS ON)
-endif()
+trav_precompile_libtorch(trav_online PrototypeBank.cpp SimilarityKernel.cpp TraversabilityCostLayer.cpp
+  TrainingPrototypes.cpp)
 
 set(TRAV_EXPORTED_TARGETS ${TRAV_EXPORTED_TARGETS} trav_online PARENT_SCOPE)

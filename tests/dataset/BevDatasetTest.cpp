@@ -94,6 +94,19 @@ namespace trav::dataset
             EXPECT_EQ(json.at("frames"), drive.frames().size());
             EXPECT_EQ(json.at("truth"), "gt");
             EXPECT_EQ(json.at("label_precision").at("traversable").at("labelled"), summary.total.traversable.labelled);
+            // Coverage: the mean over the frames of observed cells / BEV cells, the cells counted from the files.
+            double coverage = 0.0;
+            for (const drive::Frame &frame : drive.frames())
+            {
+                const cv::Mat geom = cv::imread(out.file("data/bev_geom/" + frame.stem + ".png"), cv::IMREAD_UNCHANGED);
+                std::size_t seen = 0;
+                for (int r = 0; r < geom.rows; ++r)
+                    for (int c = 0; c < geom.cols; ++c)
+                        seen += (geom.at<cv::Vec<std::uint16_t, 4>>(r, c)[3] & 0x8000) != 0 ? 1 : 0;
+                coverage += static_cast<double>(seen) / (300.0 * 300.0 * static_cast<double>(drive.frames().size()));
+            }
+            EXPECT_GT(coverage, 0.0);
+            EXPECT_NEAR(json.at("coverage").at("mean").get<double>(), coverage, 1e-12);
         }
 
         TEST_F(BevDatasetTest, LabelsOfAnOffroadDriveMeetThePrecisionTargets)

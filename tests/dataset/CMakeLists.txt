@@ -3,6 +3,7 @@
 if(NOT TARGET trav_dataset)
   return()
 endif()
-trav_add_test(trav_dataset_tests
+# One process: the suite's simulated drive is made once (a process per test made it four times).
+trav_add_test(trav_dataset_tests WHOLE SECONDS 20
   SOURCES BevDatasetTest.cpp
   LIBS trav::dataset trav::sim opencv_core opencv_imgcodecs nlohmann_json::nlohmann_json)

@@ -294,6 +294,16 @@ namespace trav
         EXPECT_EQ(run.at("frames"), 12);
         EXPECT_EQ(run.at("method"), "trav-adaptive");
         EXPECT_TRUE(run.at("timings").contains("end_to_end"));
+        EXPECT_GT(run.at("coverage").at("mean").get<double>(), 0.0);
+        EXPECT_LE(run.at("coverage").at("mean").get<double>(), 1.0);
+        // The model's fitted similarity mapping when trav train wrote one, else linear.
+        EXPECT_EQ(run.at("similarity_mapping").at("kind"),
+                  fs::exists(dir / "model" / "similarity_mapping.json") ? "logistic" : "linear");
+        outcome = runCommand("run --drive " + path("drive") + " --model " + path("model") + " --out " +
+                             path("bad_mapping") + " --similarity-mapping " + path("missing.json"));
+        EXPECT_EQ(outcome.exit_code, 2) << outcome.output;
+        EXPECT_NE(outcome.output.find("missing.json"), std::string::npos) << outcome.output;
+        EXPECT_FALSE(fs::exists(dir / "bad_mapping"));
 
         outcome = runCommand("run --drive " + path("drive") + " --model " + path("model") + " --out " + path("fixed") +
                              " --prototypes fixed");

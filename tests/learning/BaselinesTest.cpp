@@ -92,9 +92,13 @@ namespace trav::learning
                     continue;
                 }
                 if (in[k] == kLabelTraversable)
+                {
                     EXPECT_EQ(o[k], kLabelTraversable);  // the track itself is positive
+                }
                 if (c >= kSize / 2)
+                {
                     EXPECT_EQ(o[k], kLabelNonTraversable) << r << "," << c;  // no track touches the right half
+                }
                 const auto [it, fresh] = value_of_region.emplace(regions.at<int>(r, c), o[k]);
                 EXPECT_EQ(it->second, o[k]) << "one label per region";
                 (o[k] == kLabelTraversable ? positives : negatives) += 1;

@@ -4,6 +4,5 @@
 trav_add_test(trav_learning_tests
   SOURCES LossesTest.cpp PrototypesTest.cpp ModelFilesTest.cpp DatasetTest.cpp TrainingTest.cpp BaselinesTest.cpp
   LIBS trav::learning opencv_core opencv_imgcodecs opencv_imgproc)
-if(TRAV_PRECOMPILE_HEADERS)  # every file of the suite includes LibTorch
-  target_precompile_headers(trav_learning_tests PRIVATE <ATen/ATen.h> <torch/nn/module.h>)
-endif()
+trav_precompile_libtorch(trav_learning_tests LossesTest.cpp PrototypesTest.cpp ModelFilesTest.cpp DatasetTest.cpp
+  TrainingTest.cpp BaselinesTest.cpp)
