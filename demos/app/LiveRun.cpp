@@ -160,12 +160,11 @@ namespace trav::app
 
     online::SimilarityMapping similarityMappingFor(const std::string &model_dir, const std::string &choice)
     {
-        if (choice == "linear")
+        if (choice.empty() || choice == "linear")
             return {};
-        if (!choice.empty())
-            return online::loadSimilarityMapping(choice);
-        const fs::path fitted = fs::path(model_dir) / online::kSimilarityMappingFile;
-        return fs::exists(fitted) ? online::loadSimilarityMapping(fitted.string()) : online::SimilarityMapping{};
+        if (choice == "model")
+            return online::loadSimilarityMapping((fs::path(model_dir) / online::kSimilarityMappingFile).string());
+        return online::loadSimilarityMapping(choice);
     }
 
     online::CostLayerOptions layerOptionsFor(const online::CostLayerOptions &layer,

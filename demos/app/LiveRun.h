@@ -37,7 +37,7 @@ namespace trav::app
         std::string method;  ///< run.json's `method`; empty: "trav-<mode>"
         /// \brief A calibration.json (`trav calibrate`) applied to T; empty: T uncalibrated.
         std::string calibration;
-        /// \brief Similarity -> T (similarityMappingFor): empty = the model's fitted one when it has it.
+        /// \brief Similarity -> T (similarityMappingFor): empty / "linear", "model" or a file.
         std::string similarity_mapping;
         online::CostLayerOptions layer;
         /// \brief Replan to this odom-frame goal [m] every frame (heading: from the vehicle towards it).
@@ -82,9 +82,9 @@ namespace trav::app
     /// \brief The planar pose (x, y, heading of the vehicle's x axis) of a 3D pose.
     curves::Pose2D planarPose(const Eigen::Isometry3d &T);
 
-    /// \brief The similarity -> T rule of a run: `choice` "linear" = the default SimilarityMapping (clamped cosine),
-    /// a file = that mapping (online::loadSimilarityMapping), empty = `<model_dir>/similarity_mapping.json` (the
-    /// logistic mapping `trav train` fitted on the training labels) when present, else linear.
+    /// \brief The similarity -> T rule of a run: `choice` empty or "linear" = the default SimilarityMapping (clamped
+    /// cosine), "model" = `<model_dir>/similarity_mapping.json` (the logistic mapping `trav train` fitted on the
+    /// training labels; not the default: it lowered AUROC, docs/BENCHMARKS.md), else a mapping file.
     /// \throws InputError naming the file when it does not read.
     online::SimilarityMapping similarityMappingFor(const std::string &model_dir, const std::string &choice);
 

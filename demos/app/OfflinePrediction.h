@@ -24,8 +24,7 @@ namespace trav::app
         std::string method;  ///< run.json's `method`; empty: the model's (training.yaml's training.method)
         std::string device = "cpu";
         int threads = 0;  ///< LibTorch CPU threads (0: its default), >= 0
-        /// \brief Similarity -> T of prototype models, as LiveRunOptions::similarity_mapping (empty: the model's
-        /// fitted mapping when it has one, else linear).
+        /// \brief Similarity -> T of prototype models, as LiveRunOptions::similarity_mapping (empty: linear).
         std::string similarity_mapping;
         std::string validate() const;
     };

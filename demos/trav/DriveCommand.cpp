@@ -119,7 +119,7 @@ namespace trav::app
                           "adaptive: start from an empty prototype queue instead of the model's prototypes.json");
         command->add_option("--calibration", o.calibration, "apply this calibration of T (calibration.json)");
         command->add_option("--similarity-mapping", o.similarity_mapping,
-                            "similarity -> T: linear (clamped cosine) or a similarity_mapping.json (default: the model's fitted logistic mapping when it has one)");
+                            "similarity -> T: linear (default, the clamped cosine), model (the logistic mapping trav train fitted on the training labels) or a similarity_mapping.json");
         command->add_option("--device", o.device, "cpu, cuda or cuda:N")->capture_default_str();
         command->add_option("--threads", o.threads, "LibTorch CPU threads (0: its default)")->capture_default_str();
         command->callback([cli, &run] { run = [cli] { return runDrive(*cli); }; });

@@ -22,8 +22,8 @@ namespace trav::app
         command->add_option("--out", options->out, "output folder: traversability/<stem>.png, run.json")->required();
         command->add_option("--method", options->method, "method name in run.json (default: the model's)");
         command->add_option("--similarity-mapping", options->similarity_mapping,
-                            "similarity -> T: linear (clamped cosine) or a similarity_mapping.json (default: the "
-                            "model's fitted logistic mapping when it has one)");
+                            "similarity -> T: linear (default, the clamped cosine), model (the logistic mapping trav "
+                            "train fitted on the training labels) or a similarity_mapping.json");
         command->add_option("--device", options->device, "cpu, cuda or cuda:N")->capture_default_str();
         command->add_option("--threads", options->threads, "LibTorch CPU threads (0: its default)")->capture_default_str();
         command->callback([options, &run] {

@@ -84,7 +84,7 @@ namespace trav::app
         command->add_option("--calibration", cli->options.calibration,
                             "apply this calibration of T (trav calibrate's calibration.json)");
         command->add_option("--similarity-mapping", cli->options.similarity_mapping,
-                            "similarity -> T: linear (clamped cosine) or a similarity_mapping.json (default: the model's fitted logistic mapping when it has one)");
+                            "similarity -> T: linear (default, the clamped cosine), model (the logistic mapping trav train fitted on the training labels) or a similarity_mapping.json");
         command->add_option("--device", cli->options.device, "cpu, cuda or cuda:N")->capture_default_str();
         command->add_option("--threads", cli->options.threads, "LibTorch CPU threads (0: its default)")
             ->capture_default_str();

@@ -296,9 +296,7 @@ namespace trav
         EXPECT_TRUE(run.at("timings").contains("end_to_end"));
         EXPECT_GT(run.at("coverage").at("mean").get<double>(), 0.0);
         EXPECT_LE(run.at("coverage").at("mean").get<double>(), 1.0);
-        // The model's fitted similarity mapping when trav train wrote one, else linear.
-        EXPECT_EQ(run.at("similarity_mapping").at("kind"),
-                  fs::exists(dir / "model" / "similarity_mapping.json") ? "logistic" : "linear");
+        EXPECT_EQ(run.at("similarity_mapping").at("kind"), "linear");  // the default
         outcome = runCommand("run --drive " + path("drive") + " --model " + path("model") + " --out " +
                              path("bad_mapping") + " --similarity-mapping " + path("missing.json"));
         EXPECT_EQ(outcome.exit_code, 2) << outcome.output;

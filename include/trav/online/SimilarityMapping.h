@@ -4,11 +4,13 @@
 /// to traversability T in [0, 1], and its fit on a model's self-supervised training labels.
 ///
 /// The paper says only that T is "the similarity ... with a range of [0, 1]". Clamping the cosine to [0, 1]
-/// (Linear with the defaults) saturates: features trained with InfoNCE at tau = 0.05 put nearly every pixel
-/// above 0.9, so most cells share the top codes and T reads "all green". Logistic spreads T over the range where
-/// the training labels' similarities actually meet: T = 1 / (1 + exp(-(s - centre) / width)), with centre and
-/// width fitted by class-balanced logistic regression on the similarities of the training frames' traversable
-/// and non-traversable (self-supervised) labels, never on ground truth.
+/// (Linear with the defaults, what runs use) saturates: features trained with InfoNCE at tau = 0.05 put nearly
+/// every pixel above 0.9, so most cells share the top codes. Logistic, T = 1 / (1 + exp(-(s - centre) / width)),
+/// with centre and width fitted by class-balanced logistic regression on the similarities of the training
+/// frames' traversable and non-traversable (self-supervised) labels, never on ground truth, is the opt-in
+/// alternative. Measured on the demo model it did worse (AUROC 0.849 -> 0.797): wheel tracks and sure obstacles
+/// are separated by a wide gap, so the fit is steep and centred below most of the terrain, which then ties at
+/// T = 1. A mapping that separates needs labels of the hard cases (docs/BENCHMARKS.md, "Similarity mapping").
 
 #include <string>
 #include <vector>

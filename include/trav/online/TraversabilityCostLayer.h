@@ -38,7 +38,7 @@ namespace trav::online
     {
         bev::BevOptions bev;
         PrototypeBankOptions prototypes;
-        /// \brief Similarity -> T. `trav run` uses the model's fitted one (`similarity_mapping.json`) when present.
+        /// \brief Similarity -> T (linear by default; `trav run --similarity-mapping model` uses the model's fit).
         SimilarityMapping mapping;
         /// \brief Applied to T after `mapping` (before the obstacle override) when set: a calibration fitted on
         /// an earlier run's self-supervised labels (`trav calibrate`, eval::fitIsotonicCalibration).
