@@ -1,12 +1,17 @@
 # Third-party packages, all from Debian (scripts/install-deps.sh installs them).
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
-find_package(ompl 1.5 REQUIRED)
+include(TravFindOmpl)
+trav_find_ompl()
+if(NOT TRAV_OMPL_FOUND)
+  message(FATAL_ERROR "trav: ${TRAV_OMPL_MESSAGE}")
+endif()
+message(STATUS "trav: ${TRAV_OMPL_MESSAGE}")
 find_package(OpenCV REQUIRED COMPONENTS core imgproc imgcodecs)
 find_package(yaml-cpp REQUIRED)
 find_package(nlohmann_json 3 REQUIRED)
 find_package(Threads REQUIRED)
 
-# OMPL 1.5.2 ships variables, not a target: wrap them in one so every target links it the same way.
+# OMPL 1.5.2 ships variables, not a target (1.7 and later: OMPL_LIBRARIES names ompl::ompl): wrap them in one so every target links it the same way.
 if(NOT TARGET trav_ompl)
   add_library(trav_ompl INTERFACE)
   target_include_directories(trav_ompl SYSTEM INTERFACE ${OMPL_INCLUDE_DIRS})

@@ -22,4 +22,5 @@ configure_package_config_file(${PROJECT_SOURCE_DIR}/cmake/travConfig.cmake.in
 write_basic_package_version_file(${PROJECT_BINARY_DIR}/travConfigVersion.cmake
   VERSION ${PROJECT_VERSION} COMPATIBILITY SameMinorVersion)
 install(FILES ${PROJECT_BINARY_DIR}/travConfig.cmake ${PROJECT_BINARY_DIR}/travConfigVersion.cmake
+  ${PROJECT_SOURCE_DIR}/cmake/TravFindOmpl.cmake
   DESTINATION ${TRAV_CMAKE_DIR})

@@ -7,6 +7,7 @@
 #include "trav/learning/Trainer.h"
 #include "trav/learning/TrainingConfig.h"
 
+#include <cmath>
 #include <cstdio>
 #include <iostream>
 #include <memory>
@@ -39,7 +40,13 @@ namespace trav::app
                           "epoch %d/%d  L %.4f = contrast %.4f + %.2f (cluster %.4f + unlabel %.4f)  %.2f BEV/s  ETA %.0f s",
                           p.epoch + 1, p.epochs, p.loss, p.l_contrast, p.lambda, p.l_cluster, p.l_unlabel,
                           p.bevs_per_second, p.eta_s);
-            return note;
+            std::string text = note;
+            if (std::isfinite(p.validation_auroc))
+            {
+                std::snprintf(note, sizeof note, "  val AUROC %.3f", p.validation_auroc);
+                text += note;
+            }
+            return text;
         }
 
         int runTrain(const TrainCommandOptions &cli)

@@ -1,5 +1,6 @@
 #include "trav/planners/HybridAStar.h"
 
+#include "trav/curves/OmplCompat.h"
 #include "trav/curves/RobustDubinsStateSpace.h"
 
 #include "LatticeIndex.h"
@@ -379,19 +380,19 @@ namespace trav::planners
                                  : nullptr;
             if (dubins == nullptr && rs == nullptr)
                 return;
-            ob::DubinsStateSpace::DubinsPath dubins_path;
-            ob::ReedsSheppStateSpace::ReedsSheppPath rs_path;
+            curves::ompl_compat::DubinsPath dubins_path;
+            curves::ompl_compat::ReedsSheppPath rs_path;
             double length = 0.0;
             if (dubins != nullptr)
             {
                 // OMPL's dubins() can abort on an assert (RobustDubinsStateSpace.h): avoid it when we can.
                 const auto *robust = dynamic_cast<const curves::RobustDubinsStateSpace *>(dubins);
-                dubins_path = robust != nullptr ? robust->shortestPath(n.state, goal_state) : dubins->dubins(n.state, goal_state);
+                dubins_path = robust != nullptr ? robust->shortestPath(n.state, goal_state) : curves::ompl_compat::dubinsPath(*dubins, n.state, goal_state);
                 length = rho * dubins_path.length();
             }
             else
             {
-                rs_path = rs->reedsShepp(n.state, goal_state);
+                rs_path = curves::ompl_compat::reedsSheppPath(*rs, n.state, goal_state);
                 length = rho * rs_path.length();
             }
             const std::size_t segments =

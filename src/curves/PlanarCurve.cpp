@@ -1,6 +1,7 @@
 #include "trav/curves/PlanarCurve.h"
 
 #include "trav/core/Error.h"
+#include "trav/curves/OmplCompat.h"
 #include "trav/curves/RobustDubinsStateSpace.h"
 
 #include <ompl/base/spaces/DubinsStateSpace.h>
@@ -54,14 +55,14 @@ namespace trav::curves
         {
             kind_ = CurveKind::Dubins;
             turning_radius_ = recoverTurningRadius(*dubins, [dubins](const ob::State *a, const ob::State *b) {
-                return dubins->dubins(a, b).length();
+                return ompl_compat::dubinsPath(*dubins, a, b).length();
             });
         }
         else if (const auto *rs = dynamic_cast<const ob::ReedsSheppStateSpace *>(space_.get()))
         {
             kind_ = CurveKind::ReedsShepp;
             turning_radius_ = recoverTurningRadius(*rs, [rs](const ob::State *a, const ob::State *b) {
-                return rs->reedsShepp(a, b).length();
+                return ompl_compat::reedsSheppPath(*rs, a, b).length();
             });
         }
         else if (dynamic_cast<const ob::SE2StateSpace *>(space_.get()) != nullptr)
@@ -85,10 +86,11 @@ namespace trav::curves
                 if (robust_dubins_ != nullptr)
                     return robust_dubins_->distance(from, to);
                 return turning_radius_ *
-                       static_cast<const ob::DubinsStateSpace *>(space_.get())->dubins(from, to).length();
+                       ompl_compat::dubinsPath(*static_cast<const ob::DubinsStateSpace *>(space_.get()), from, to).length();
             case CurveKind::ReedsShepp:
                 return turning_radius_ *
-                       static_cast<const ob::ReedsSheppStateSpace *>(space_.get())->reedsShepp(from, to).length();
+                       ompl_compat::reedsSheppPath(*static_cast<const ob::ReedsSheppStateSpace *>(space_.get()), from, to)
+                                           .length();
             case CurveKind::Straight:
             default:
             {
@@ -103,13 +105,13 @@ namespace trav::curves
                                     double max_yaw_step, std::vector<Pose2D> &out) const
     {
         // Solve the curve once: its length sets the sample count, and the same path is then interpolated.
-        ob::DubinsStateSpace::DubinsPath dubins_path;
-        ob::ReedsSheppStateSpace::ReedsSheppPath rs_path;
+        ompl_compat::DubinsPath dubins_path;
+        ompl_compat::ReedsSheppPath rs_path;
         bool first_time = true;
         double curve_length = 0.0;
         if (kind_ == CurveKind::ReedsShepp)
         {
-            rs_path = static_cast<const ob::ReedsSheppStateSpace *>(space_.get())->reedsShepp(from, to);
+            rs_path = ompl_compat::reedsSheppPath(*static_cast<const ob::ReedsSheppStateSpace *>(space_.get()), from, to);
             curve_length = turning_radius_ * rs_path.length();
             first_time = false;
         }

@@ -7,7 +7,7 @@
 namespace trav::curves
 {
     namespace ob = ompl::base;
-    using DubinsPath = ob::DubinsStateSpace::DubinsPath;
+    using ompl_compat::DubinsPath;
 
     namespace
     {
@@ -30,7 +30,7 @@ namespace trav::curves
         // Formulas of Shkel & Lumelsky (2001), as in OMPL (CCC middle arc 2 pi - acos), minus its asserts.
         struct Word
         {
-            int type = 0;  // index into DubinsStateSpace::dubinsPathType
+            std::size_t type = 0;  // index into DubinsStateSpace::dubinsPathType
             double t = 0.0, p = 0.0, q = 0.0;
         };
 
@@ -109,7 +109,7 @@ namespace trav::curves
         DubinsPath shortestWord(double d, double alpha, double beta)
         {
             if (d < 1e-6 && std::abs(alpha - beta) < 1e-6)
-                return DubinsPath(ob::DubinsStateSpace::dubinsPathType[0], 0.0, d, 0.0);
+                return ompl_compat::makeDubinsPath(0, 0.0, d, 0.0);
             using WordFn = bool (*)(double, double, double, Word &);
             constexpr std::array<WordFn, 6> words = {lsl, rsr, rsl, lsr, rlr, lrl};
             Word best;
@@ -125,11 +125,11 @@ namespace trav::curves
             }
             if (!std::isfinite(best_length))
                 return DubinsPath();  // cannot happen for finite input: LSL or RSR always exists
-            return DubinsPath(ob::DubinsStateSpace::dubinsPathType[best.type], best.t, best.p, best.q);
+            return ompl_compat::makeDubinsPath(best.type, best.t, best.p, best.q);
         }
     }  // namespace
 
-    RobustDubinsStateSpace::RobustDubinsStateSpace(double turning_radius) : ob::DubinsStateSpace(turning_radius, false)
+    RobustDubinsStateSpace::RobustDubinsStateSpace(double turning_radius) : ompl_compat::DubinsStateSpaceBase(turning_radius, false)
     {
         setName("RobustDubins" + getName());
     }
@@ -173,6 +173,6 @@ namespace trav::curves
             path = shortestPath(from, to);
             first_time = false;
         }
-        ob::DubinsStateSpace::interpolate(from, path, t, state);
+        interpolateAlong(from, path, t, state);
     }
 }  // namespace trav::curves

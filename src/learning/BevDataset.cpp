@@ -181,10 +181,12 @@ namespace trav::learning
         return {input, label, observed};
     }
 
-    DatasetSplit BevDataset::splitByTime(double train_fraction) const
+    DatasetSplit BevDataset::splitByTime(double train_fraction, double validation_fraction) const
     {
         if (!(train_fraction > 0.0 && train_fraction < 1.0))
             throw InputError("train_fraction: must be in (0, 1), got " + std::to_string(train_fraction));
+        if (!(validation_fraction >= 0.0 && validation_fraction < 1.0))
+            throw InputError("validation_fraction: must be in [0, 1), got " + std::to_string(validation_fraction));
         DatasetSplit split;
         std::size_t drives = 0;
         for (const auto &f : frames_)
@@ -198,8 +200,17 @@ namespace trav::learning
             std::stable_sort(ids.begin(), ids.end(),
                              [&](std::size_t a, std::size_t b) { return frames_[a].stamp < frames_[b].stamp; });
             const auto train = static_cast<std::size_t>(std::floor(train_fraction * static_cast<double>(ids.size()) + 1e-9));
-            split.train.insert(split.train.end(), ids.begin(), ids.begin() + static_cast<std::ptrdiff_t>(train));
-            split.test.insert(split.test.end(), ids.begin() + static_cast<std::ptrdiff_t>(train), ids.end());
+            // The validation frames are the training part's last ones: the nearest in time to the rest of it
+            // that are not in it, so they measure generalisation along the drive, not memorisation.
+            std::size_t validation = 0;
+            if (validation_fraction > 0.0 && train >= 2)
+                validation = std::clamp<std::size_t>(
+                    static_cast<std::size_t>(std::lround(validation_fraction * static_cast<double>(train))), 1, train - 1);
+            const auto fit_end = ids.begin() + static_cast<std::ptrdiff_t>(train - validation);
+            const auto train_end = ids.begin() + static_cast<std::ptrdiff_t>(train);
+            split.train.insert(split.train.end(), ids.begin(), fit_end);
+            split.validation.insert(split.validation.end(), fit_end, train_end);
+            split.test.insert(split.test.end(), train_end, ids.end());
         }
         return split;
     }

@@ -38,6 +38,7 @@ add_library(trav_learning
   BevDataset.cpp
   TrainingConfig.cpp
   Trainer.cpp
+  ValidationScore.cpp
   ModelFiles.cpp
   LossCurve.cpp
   TrainingSteps.cpp

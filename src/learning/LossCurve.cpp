@@ -18,6 +18,7 @@ namespace trav::learning
         constexpr int kWidth = 900;
         constexpr int kHeight = 500;
         constexpr int kMargin = 60;
+        constexpr int kEpochPanelHeight = 220;  // the per-epoch panel below the loss curves
 
         /// Moving average over `window` steps (the raw per-step losses are noisy).
         std::vector<double> smoothed(const std::vector<double> &values, std::size_t window)
@@ -44,7 +45,7 @@ namespace trav::learning
         }
     }  // namespace
 
-    void writeLossCurve(const std::string &path, const std::vector<LossSeries> &series)
+    void writeLossCurve(const std::string &path, const std::vector<LossSeries> &series, const LossSeries &per_epoch)
     {
         cv::Mat image(kHeight, kWidth, CV_8UC3, cv::Scalar(255, 255, 255));
         std::size_t steps = 1;
@@ -94,6 +95,34 @@ namespace trav::learning
         cv::putText(image, text, cv::Point(5, kHeight - kMargin), cv::FONT_HERSHEY_SIMPLEX, 0.45, cv::Scalar(0, 0, 0), 1, cv::LINE_AA);
         std::snprintf(text, sizeof text, "step (%zu)", steps);
         cv::putText(image, text, cv::Point(kWidth / 2 - 40, kHeight - 20), cv::FONT_HERSHEY_SIMPLEX, 0.5, cv::Scalar(0, 0, 0), 1, cv::LINE_AA);
+        if (!per_epoch.values.empty())
+        {
+            cv::Mat panel(kEpochPanelHeight, kWidth, CV_8UC3, cv::Scalar(255, 255, 255));
+            const int top = 30, bottom = kEpochPanelHeight - 40;
+            cv::rectangle(panel, cv::Point(kMargin, top), cv::Point(kWidth - kMargin, bottom), cv::Scalar(0, 0, 0));
+            const std::size_t epochs = per_epoch.values.size();
+            const auto toPanel = [&](std::size_t i, double v) {
+                const double x = kMargin + (kWidth - 2.0 * kMargin) * (epochs > 1 ? static_cast<double>(i) / static_cast<double>(epochs - 1) : 0.5);
+                const double y = bottom - (bottom - top) * std::clamp(v, 0.0, 1.0);
+                return cv::Point(static_cast<int>(std::lround(x)), static_cast<int>(std::lround(y)));
+            };
+            const cv::Scalar colour(0, 120, 220);
+            std::vector<cv::Point> points;
+            for (std::size_t i = 0; i < epochs; ++i)
+                if (std::isfinite(per_epoch.values[i]))
+                {
+                    points.push_back(toPanel(i, per_epoch.values[i]));
+                    cv::circle(panel, points.back(), 3, colour, cv::FILLED, cv::LINE_AA);
+                }
+            if (points.size() >= 2)
+                cv::polylines(panel, points, false, colour, 2, cv::LINE_AA);
+            cv::putText(panel, per_epoch.name, cv::Point(kMargin + 10, top - 10), cv::FONT_HERSHEY_SIMPLEX, 0.55, colour, 1, cv::LINE_AA);
+            cv::putText(panel, "1", cv::Point(kMargin - 20, top + 5), cv::FONT_HERSHEY_SIMPLEX, 0.45, cv::Scalar(0, 0, 0), 1, cv::LINE_AA);
+            cv::putText(panel, "0", cv::Point(kMargin - 20, bottom), cv::FONT_HERSHEY_SIMPLEX, 0.45, cv::Scalar(0, 0, 0), 1, cv::LINE_AA);
+            std::snprintf(text, sizeof text, "epoch (%zu)", epochs);
+            cv::putText(panel, text, cv::Point(kWidth / 2 - 40, kEpochPanelHeight - 12), cv::FONT_HERSHEY_SIMPLEX, 0.5, cv::Scalar(0, 0, 0), 1, cv::LINE_AA);
+            cv::vconcat(image, panel, image);
+        }
         writeAtomically(path, [&](const std::string &temp) {
             if (!cv::imwrite(temp, image))
                 throw InputError(path + ": cannot write the loss curve");

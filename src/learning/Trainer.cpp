@@ -11,6 +11,7 @@
 #include "AtomicWrite.h"
 #include "LossCurve.h"
 #include "TrainingSteps.h"
+#include "ValidationScore.h"
 
 #include "trav/learning/RegionMasks.h"
 
@@ -28,6 +29,7 @@
 #include <filesystem>
 #include <fstream>
 #include <iomanip>
+#include <limits>
 #include <random>
 #include <sstream>
 
@@ -41,6 +43,9 @@ namespace trav::learning
         constexpr const char *kOptimizerFile = "optimizer.pt";
         constexpr const char *kStateFile = "state.yaml";
         constexpr const char *kLossesFile = "losses.csv";
+        constexpr const char *kBestDir = "best";  // under checkpoint/: the best validation epoch's model
+        constexpr double kValidationGain = 1e-4;   // a validation AUROC must beat the best by this to count
+        constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 
         /// One row of losses.csv.
         struct StepLog
@@ -48,15 +53,21 @@ namespace trav::learning
             int epoch = 0;
             std::int64_t step = 0;
             double lambda = 0, l_contrast = 0, l_cluster = 0, l_unlabel = 0, loss = 0, lr = 0;
+            double val_auroc = kNaN;  ///< on an epoch's last step when it was validated, else NaN (empty in the file)
         };
 
         std::string lossesCsv(const std::vector<StepLog> &log)
         {
             std::ostringstream csv;
-            csv << "epoch,step,lambda,l_contrast,l_cluster,l_unlabel,loss,lr\n" << std::setprecision(9);
+            csv << "epoch,step,lambda,l_contrast,l_cluster,l_unlabel,loss,lr,val_auroc\n" << std::setprecision(9);
             for (const auto &s : log)
+            {
                 csv << s.epoch << "," << s.step << "," << s.lambda << "," << s.l_contrast << "," << s.l_cluster << ","
-                    << s.l_unlabel << "," << s.loss << "," << s.lr << "\n";
+                    << s.l_unlabel << "," << s.loss << "," << s.lr << ",";
+                if (std::isfinite(s.val_auroc))
+                    csv << s.val_auroc;
+                csv << "\n";
+            }
             return csv.str();
         }
 
@@ -69,15 +80,45 @@ namespace trav::learning
                 return log;
             while (std::getline(in, line))
             {
-                StepLog s;
-                char comma = 0;
+                std::vector<std::string> fields;
                 std::istringstream row(line);
-                row >> s.epoch >> comma >> s.step >> comma >> s.lambda >> comma >> s.l_contrast >> comma >> s.l_cluster >>
-                    comma >> s.l_unlabel >> comma >> s.loss >> comma >> s.lr;
-                if (!row.fail())
+                for (std::string field; std::getline(row, field, ',');)
+                    fields.push_back(field);
+                if (fields.size() < 8)
+                    continue;
+                try
+                {
+                    StepLog s;
+                    s.epoch = std::stoi(fields[0]);
+                    s.step = std::stoll(fields[1]);
+                    s.lambda = std::stod(fields[2]);
+                    s.l_contrast = std::stod(fields[3]);
+                    s.l_cluster = std::stod(fields[4]);
+                    s.l_unlabel = std::stod(fields[5]);
+                    s.loss = std::stod(fields[6]);
+                    s.lr = std::stod(fields[7]);
+                    if (fields.size() > 8 && !fields[8].empty())
+                        s.val_auroc = std::stod(fields[8]);
                     log.push_back(s);
+                }
+                catch (const std::exception &)
+                {
+                    // a row cut short by a killed run: the rows of its epoch are dropped on resume anyway
+                }
             }
             return log;
+        }
+
+        /// Copies the parameters and buffers of `from` into `to` (same architecture; any devices).
+        void copyWeights(TraversabilityNet &from, TraversabilityNet &to)
+        {
+            at::NoGradGuard no_grad;
+            auto parameters = to->named_parameters();
+            for (const auto &p : from->named_parameters())
+                parameters[p.key()].copy_(p.value());
+            auto buffers = to->named_buffers();
+            for (const auto &b : from->named_buffers())
+                buffers[b.key()].copy_(b.value());
         }
 
         bool sameNetwork(const NetworkConfig &a, const NetworkConfig &b)
@@ -97,8 +138,9 @@ namespace trav::learning
         if (data_dirs_.empty())
             throw InputError("training: no BEV folder given");
         const BevDataset dataset(data_dirs_, config_.network);
-        const DatasetSplit split = dataset.splitByTime(config_.train_fraction);
+        const DatasetSplit split = dataset.splitByTime(config_.train_fraction, config_.validation_fraction);
         train_frames_ = split.train;
+        validation_frames_ = split.validation;
         test_frames_ = split.test;
         if (train_frames_.empty())
             throw InputError("training: the training part (" + std::to_string(config_.train_fraction) + " of " +
@@ -108,6 +150,11 @@ namespace trav::learning
     const std::vector<std::size_t> &Trainer::testFrames() const
     {
         return test_frames_;
+    }
+
+    const std::vector<std::size_t> &Trainer::validationFrames() const
+    {
+        return validation_frames_;
     }
 
     TrainingResult Trainer::run(bool resume, const ProgressCallback &progress)
@@ -136,6 +183,8 @@ namespace trav::learning
         torch::optim::Adam optimizer(net->parameters(),
                                      torch::optim::AdamOptions(config_.learning_rate).weight_decay(config_.weight_decay));
         int first_epoch = 0;
+        double best_auroc = kNaN;  // the best validation so far and its epoch (1-based; 0 = none)
+        int best_epoch = 0;
         std::vector<StepLog> log;
         if (resume)
         {
@@ -146,19 +195,17 @@ namespace trav::learning
             if (!sameNetwork(saved, config_.network))
                 throw InputError(checkpoint.string() + ": the checkpoint's network differs from the config's; cannot resume");
             TraversabilityNet loaded = loadNetwork(checkpoint.string(), c10::Device(c10::kCPU));
-            {
-                at::NoGradGuard no_grad;
-                auto dst = net->named_parameters();
-                for (const auto &p : loaded->named_parameters())
-                    dst[p.key()].copy_(p.value());
-                auto dst_buffers = net->named_buffers();
-                for (const auto &b : loaded->named_buffers())
-                    dst_buffers[b.key()].copy_(b.value());
-            }
+            copyWeights(loaded, net);
             try
             {
                 torch::load(optimizer, (checkpoint / kOptimizerFile).string());
-                first_epoch = YAML::LoadFile(state_file)["epochs_done"].as<int>();
+                const YAML::Node state = YAML::LoadFile(state_file);
+                first_epoch = state["epochs_done"].as<int>();
+                if (state["best_validation_auroc"] && state["best_epoch"])
+                {
+                    best_auroc = state["best_validation_auroc"].as<double>();
+                    best_epoch = state["best_epoch"].as<int>();
+                }
             }
             catch (const std::exception &e)
             {
@@ -194,6 +241,10 @@ namespace trav::learning
         std::vector<at::Tensor> prototypes_trav, prototypes_untrav;
         KMeansOptions kmeans_options;
         kmeans_options.iterations = config_.loss.kmeans_iterations;
+
+        const std::vector<std::size_t> validation_frames =
+            evenlySpaced(validation_frames_, static_cast<std::size_t>(config_.validation_max_frames));
+        double last_auroc = kNaN;
 
         TrainingResult result;
         result.epochs_done = first_epoch;
@@ -306,23 +357,60 @@ namespace trav::learning
                     p.bevs_per_second = elapsed > 0 ? static_cast<double>(bevs) / elapsed : 0.0;
                     const std::int64_t done_here = step - steps_per_epoch * first_epoch;
                     p.eta_s = done_here > 0 ? elapsed / static_cast<double>(done_here) * static_cast<double>(total_steps - step) : 0.0;
+                    p.validation_auroc = last_auroc;
                     progress(p);
                 }
                 result.final_loss = entry.loss;
             }
             result.epochs_done = epoch + 1;
-            if ((epoch + 1) % config_.checkpoint_every_epochs == 0 || epoch + 1 == config_.epochs)
+            bool stop_early = false;
+            if (!validation_frames.empty() && queue_trav.size() > 0)
+            {
+                // The traversable prototypes of this moment; a run without the prototype terms clusters its
+                // queue for the validation alone (the finest level).
+                at::Tensor bank = prototypes_trav.empty()
+                                      ? prototypeHierarchy(queue_trav.contents(), {config_.loss.cluster_counts.back()},
+                                                           config_.loss.min_samples_per_prototype, kmeans_options,
+                                                           generator)
+                                            .front()
+                                      : at::cat(prototypes_trav);
+                last_auroc = validate(net, dataset, validation_frames, bank, device).auroc;
+                if (!log.empty())
+                    log.back().val_auroc = last_auroc;
+                if (std::isfinite(last_auroc) && (best_epoch == 0 || last_auroc > best_auroc + kValidationGain))
+                {
+                    best_auroc = last_auroc;
+                    best_epoch = epoch + 1;
+                    saveModel(net, (checkpoint / kBestDir).string());
+                }
+                stop_early = config_.early_stopping_patience > 0 && best_epoch > 0 &&
+                             epoch + 1 - best_epoch >= config_.early_stopping_patience && epoch + 1 < config_.epochs;
+            }
+            if ((epoch + 1) % config_.checkpoint_every_epochs == 0 || epoch + 1 == config_.epochs || stop_early)
             {
                 saveModel(net, checkpoint.string());
                 const std::string optimizer_file = (checkpoint / kOptimizerFile).string();
                 writeAtomically(optimizer_file, [&](const std::string &temp) { torch::save(optimizer, temp); });
                 std::ostringstream state;
-                state << "epochs_done: " << epoch + 1 << "\nsteps_done: " << step << "\nseed: " << config_.seed << "\n";
+                state << "epochs_done: " << epoch + 1 << "\nsteps_done: " << step << "\nseed: " << config_.seed << "\n"
+                      << std::setprecision(9);
+                if (best_epoch > 0)
+                    state << "best_validation_auroc: " << best_auroc << "\nbest_epoch: " << best_epoch << "\n";
                 writeTextAtomically((checkpoint / kStateFile).string(), state.str());
                 writeTextAtomically((out / kLossesFile).string(), lossesCsv(log));
             }
+            if (stop_early)
+            {
+                result.stopped_early = true;
+                break;
+            }
         }
         net->to(c10::Device(c10::kCPU));
+        if (best_epoch > 0 && fs::is_regular_file(checkpoint / kBestDir / "model.yaml"))
+        {
+            TraversabilityNet best = loadNetwork((checkpoint / kBestDir).string(), c10::Device(c10::kCPU));
+            copyWeights(best, net);  // the saved model is the best validation epoch's
+        }
         saveModel(net, out_dir_);
         net->to(device);
         writeTextAtomically((out / kLossesFile).string(), lossesCsv(log));
@@ -338,18 +426,30 @@ namespace trav::learning
             series[2].values.push_back(s.l_unlabel);
             series[3].values.push_back(s.loss);
         }
-        writeLossCurve((out / "loss_curve.png").string(), series);
+        LossSeries validation;
+        validation.name = "validation AUROC";
+        for (const auto &s : log)
+            if (std::isfinite(s.val_auroc))
+                validation.values.push_back(s.val_auroc);
+        writeLossCurve((out / "loss_curve.png").string(), series, validation);
         result.steps = step;
         result.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
         const double training_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - run_started).count();
         result.bevs_per_second = training_s > 0 ? static_cast<double>(bevs) / training_s : 0.0;
         result.model_dir = out_dir_;
+        result.best_validation_auroc = best_epoch > 0 ? best_auroc : kNaN;
+        result.best_epoch = best_epoch;
         std::ostringstream message;
         if (first_epoch >= config_.epochs)
             message << "nothing to train: the checkpoint already holds " << first_epoch << " of " << config_.epochs
                     << " epochs; model rewritten";
         else
             message << "trained " << result.epochs_done << " epochs (" << step << " steps), final loss " << result.final_loss;
+        if (result.stopped_early)
+            message << "; stopped early: " << config_.early_stopping_patience << " epochs without a better validation AUROC";
+        if (best_epoch > 0)
+            message << "; the model is epoch " << best_epoch << "'s (validation AUROC " << std::setprecision(4)
+                    << best_auroc << " on " << validation_frames.size() << " held-out training frames)";
         result.message = message.str();
         return result;
     }

@@ -172,6 +172,14 @@ namespace trav::learning
             return problem("training.weight_decay", "in [0, 10]", weight_decay);
         if (!(train_fraction > 0.0 && train_fraction < 1.0))
             return problem("training.train_fraction", "in (0, 1)", train_fraction);
+        if (!in(validation_fraction, 0.0, 0.9))
+            return problem("training.validation_fraction", "in [0, 0.9]", validation_fraction);
+        if (validation_max_frames < 1 || validation_max_frames > 100000)
+            return problem("training.validation_max_frames", "in [1, 100000]", validation_max_frames);
+        if (early_stopping_patience < 0 || early_stopping_patience > 100000)
+            return problem("training.early_stopping_patience", "in [0, 100000]", early_stopping_patience);
+        if (early_stopping_patience > 0 && validation_fraction <= 0.0)
+            return "training.early_stopping_patience: early stopping needs validation frames (set training.validation_fraction > 0)";
         if (max_steps_per_epoch < 0)
             return problem("training.max_steps_per_epoch", ">= 0", max_steps_per_epoch);
         if (checkpoint_every_epochs < 1)
@@ -265,6 +273,9 @@ namespace trav::learning
             s.read("poly_power", c.poly_power);
             s.read("weight_decay", c.weight_decay);
             s.read("train_fraction", c.train_fraction);
+            s.read("validation_fraction", c.validation_fraction);
+            s.read("validation_max_frames", c.validation_max_frames);
+            s.read("early_stopping_patience", c.early_stopping_patience);
             s.read("seed", c.seed);
             s.read("max_steps_per_epoch", c.max_steps_per_epoch);
             s.read("checkpoint_every_epochs", c.checkpoint_every_epochs);
@@ -324,6 +335,9 @@ namespace trav::learning
         y << YAML::Key << "poly_power" << YAML::Value << c.poly_power;
         y << YAML::Key << "weight_decay" << YAML::Value << c.weight_decay;
         y << YAML::Key << "train_fraction" << YAML::Value << c.train_fraction;
+        y << YAML::Key << "validation_fraction" << YAML::Value << c.validation_fraction;
+        y << YAML::Key << "validation_max_frames" << YAML::Value << c.validation_max_frames;
+        y << YAML::Key << "early_stopping_patience" << YAML::Value << c.early_stopping_patience;
         y << YAML::Key << "seed" << YAML::Value << c.seed;
         y << YAML::Key << "max_steps_per_epoch" << YAML::Value << c.max_steps_per_epoch;
         y << YAML::Key << "checkpoint_every_epochs" << YAML::Value << c.checkpoint_every_epochs;

@@ -134,6 +134,19 @@ namespace trav::learning
         EXPECT_EQ(data.frame(split.train[8]).stem, "000002");
         EXPECT_EQ(data.frame(split.test[4]).stem, "000003");
         EXPECT_THROW(data.splitByTime(1.0), InputError);
+
+        // Validation: the last third of each folder's training part (6 -> 2, 3 -> 1), the test part unchanged.
+        const DatasetSplit held_out = data.splitByTime(0.6, 1.0 / 3.0);
+        ASSERT_EQ(held_out.train.size(), 4u + 2u);
+        ASSERT_EQ(held_out.validation.size(), 2u + 1u);
+        EXPECT_EQ(held_out.test, split.test);
+        EXPECT_EQ(held_out.validation[0], 4u);
+        EXPECT_EQ(held_out.validation[1], 5u);
+        EXPECT_EQ(data.frame(held_out.validation[2]).stem, "000002");
+        EXPECT_EQ(data.frame(held_out.train[5]).stem, "000001");
+        EXPECT_TRUE(data.splitByTime(0.6).validation.empty());
+        EXPECT_THROW(data.splitByTime(0.6, 1.0), InputError);
+        EXPECT_THROW(data.splitByTime(0.6, -0.1), InputError);
         fs::remove_all(a);
         fs::remove_all(b);
     }

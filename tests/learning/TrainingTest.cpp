@@ -6,6 +6,7 @@
 #include "trav/learning/TraversabilityModel.h"
 
 #include "SyntheticBevData.h"
+#include "ValidationScore.h"
 
 #include "trav/core/Error.h"
 
@@ -13,6 +14,7 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <cmath>
 #include <filesystem>
 #include <fstream>
 #include <numeric>
@@ -24,30 +26,10 @@ namespace trav::learning
         namespace fs = std::filesystem;
         constexpr int kSize = 48;
 
-        /// Area under the ROC curve of `scores` for positives vs negatives (ties count one half). A local
-        /// helper until the evaluation module exists.
-        double auroc(std::vector<double> positives, std::vector<double> negatives)
+        double auroc(const std::vector<double> &positives, const std::vector<double> &negatives)
         {
-            std::vector<std::pair<double, int>> all;
-            for (double s : positives)
-                all.emplace_back(s, 1);
-            for (double s : negatives)
-                all.emplace_back(s, 0);
-            std::sort(all.begin(), all.end());
-            double rank_sum = 0;
-            for (std::size_t i = 0; i < all.size();)
-            {
-                std::size_t j = i;
-                while (j < all.size() && all[j].first == all[i].first)
-                    ++j;
-                const double rank = 0.5 * static_cast<double>(i + 1 + j);  // mean 1-based rank of the tie
-                for (std::size_t k = i; k < j; ++k)
-                    if (all[k].second == 1)
-                        rank_sum += rank;
-                i = j;
-            }
-            const double p = static_cast<double>(positives.size()), n = static_cast<double>(negatives.size());
-            return (rank_sum - p * (p + 1) / 2) / (p * n);
+            return rankAuroc(std::vector<float>(positives.begin(), positives.end()),
+                             std::vector<float>(negatives.begin(), negatives.end()));
         }
 
         TrainingConfig tinyTraining()
@@ -131,6 +113,92 @@ namespace trav::learning
         std::cout << "held-out AUROC " << area << " (" << trav.size() << " traversable, " << untrav.size()
                   << " non-traversable pixels), " << result.bevs_per_second << " BEVs/s\n";
         EXPECT_GE(area, 0.9);
+        fs::remove_all(data_dir);
+        fs::remove_all(out);
+    }
+
+    TEST(Validation, RankAurocCountsTiesOneHalf)
+    {
+        // Pairs (positive, negative): (0.9, 0.5) 1, (0.9, 0.1) 1, (0.5, 0.5) 1/2, (0.5, 0.1) 1 -> 3.5 / 4.
+        EXPECT_DOUBLE_EQ(rankAuroc({0.9f, 0.5f}, {0.5f, 0.1f}), 0.875);
+        EXPECT_DOUBLE_EQ(rankAuroc({1.0f, 2.0f}, {0.0f}), 1.0);
+        EXPECT_DOUBLE_EQ(rankAuroc({0.0f}, {1.0f, 2.0f}), 0.0);
+        EXPECT_DOUBLE_EQ(rankAuroc({0.3f, 0.3f}, {0.3f}), 0.5);
+        EXPECT_TRUE(std::isnan(rankAuroc({}, {1.0f})));
+        EXPECT_TRUE(std::isnan(rankAuroc({1.0f}, {})));
+    }
+
+    // Validation on the held-out end of the training frames after every epoch: logged on each epoch's last row,
+    // the best epoch's model saved, early stopping consistent with the patience.
+    TEST(Trainer, ValidatesEveryEpochAndKeepsTheBestEpochsModel)
+    {
+        const std::string data_dir = test::writeSyntheticBevFolder(test::freshDir("val_data"), 10, 32, 9);
+        const std::string out = test::freshDir("val_out");
+        TrainingConfig config = tinyTraining();
+        config.network.bev_rows = config.network.bev_cols = 32;
+        config.epochs = 6;
+        config.train_fraction = 0.9;       // 9 of 10 frames ...
+        config.validation_fraction = 0.3;  // ... of which the last 3 validate
+        config.early_stopping_patience = 2;
+        Trainer trainer(config, {data_dir}, out);
+        ASSERT_EQ(trainer.validationFrames().size(), 3u);
+        std::vector<double> seen;
+        const TrainingResult result = trainer.run(false, [&](const TrainingProgress &p) { seen.push_back(p.validation_auroc); });
+        ASSERT_FALSE(result.diverged) << result.message;
+        std::cout << result.message << "\n";
+        EXPECT_TRUE(std::isnan(seen.front()));  // nothing validated before the first epoch ends
+        ASSERT_GE(result.best_epoch, 1);
+        EXPECT_LE(result.best_epoch, result.epochs_done);
+        EXPECT_GE(result.best_validation_auroc, 0.0);
+        EXPECT_LE(result.best_validation_auroc, 1.0);
+        if (result.stopped_early)
+        {
+            EXPECT_EQ(result.epochs_done - result.best_epoch, config.early_stopping_patience);
+            EXPECT_LT(result.epochs_done, config.epochs);
+        }
+        else
+            EXPECT_EQ(result.epochs_done, config.epochs);
+
+        // losses.csv: a validation AUROC on the last row of every epoch and nowhere else; the best is the maximum.
+        std::ifstream losses(fs::path(out) / "losses.csv");
+        std::string line;
+        std::getline(losses, line);
+        EXPECT_EQ(line, "epoch,step,lambda,l_contrast,l_cluster,l_unlabel,loss,lr,val_auroc");
+        std::vector<std::pair<int, std::string>> rows;
+        while (std::getline(losses, line))
+            rows.emplace_back(std::stoi(line.substr(0, line.find(','))), line.substr(line.rfind(',') + 1));
+        ASSERT_FALSE(rows.empty());
+        double best = -1;
+        int validated = 0;
+        for (std::size_t i = 0; i < rows.size(); ++i)
+        {
+            const bool epoch_end = i + 1 == rows.size() || rows[i + 1].first != rows[i].first;
+            EXPECT_EQ(!rows[i].second.empty(), epoch_end) << "row " << i;
+            if (!rows[i].second.empty())
+            {
+                best = std::max(best, std::stod(rows[i].second));
+                ++validated;
+            }
+        }
+        EXPECT_EQ(validated, result.epochs_done);
+        EXPECT_NEAR(best, result.best_validation_auroc, 1e-4);
+
+        // The saved model is the best epoch's: the same weights as checkpoint/best.
+        const auto weightsLine = [](const fs::path &model_yaml) {
+            std::ifstream in(model_yaml);
+            for (std::string l; std::getline(in, l);)
+                if (l.find("weights_fnv1a") != std::string::npos)
+                    return l;
+            return std::string("none");
+        };
+        EXPECT_EQ(weightsLine(fs::path(out) / "model.yaml"), weightsLine(fs::path(out) / "checkpoint/best/model.yaml"));
+        EXPECT_NE(weightsLine(fs::path(out) / "model.yaml"), "none");
+        std::ifstream state(fs::path(out) / "checkpoint/state.yaml");
+        const std::string state_text((std::istreambuf_iterator<char>(state)), std::istreambuf_iterator<char>());
+        EXPECT_NE(state_text.find("best_epoch: " + std::to_string(result.best_epoch)), std::string::npos) << state_text;
+
+        config.validation_fraction = 0.0;
+        EXPECT_NE(config.validate().find("early_stopping_patience"), std::string::npos);
         fs::remove_all(data_dir);
         fs::remove_all(out);
     }

@@ -9,15 +9,17 @@
 /// asserts, and overrides every virtual that would call the asserting code, so OMPL's planners
 /// (distance, interpolate) and trav's curves use it safely. trav::plugin creates it for Dubins planning.
 
-#include <ompl/base/spaces/DubinsStateSpace.h>
+#include "trav/curves/OmplCompat.h"
 
 namespace trav::curves
 {
     /// \brief ompl::base::DubinsStateSpace with a robust shortest-path computation (forward only,
     /// asymmetric distance like OMPL's default).
-    class RobustDubinsStateSpace : public ompl::base::DubinsStateSpace
+    class RobustDubinsStateSpace : public ompl_compat::DubinsStateSpaceBase
     {
     public:
+        using DubinsPath = ompl_compat::DubinsPath;
+
         /// \param turning_radius minimum turning radius [m], > 0
         explicit RobustDubinsStateSpace(double turning_radius);
 

@@ -49,6 +49,8 @@ namespace trav::learning
     struct DatasetSplit
     {
         std::vector<std::size_t> train;
+        /// \brief Held out of the training part to validate on (early stopping); never test frames.
+        std::vector<std::size_t> validation;
         std::vector<std::size_t> test;
     };
 
@@ -76,8 +78,10 @@ namespace trav::learning
         BevSample load(std::size_t index) const;
 
         /// \brief Per folder, the first `train_fraction` of its frames in time order (by stamp) train, the rest
-        /// test (the paper's 60 / 40); each part keeps time order. \throws InputError unless 0 < f < 1.
-        DatasetSplit splitByTime(double train_fraction) const;
+        /// test (the paper's 60 / 40); of the training part, the last `validation_fraction` (rounded, at least one
+        /// frame when > 0, never all) validates instead. Each part keeps time order.
+        /// \throws InputError unless 0 < train_fraction < 1 and 0 <= validation_fraction < 1.
+        DatasetSplit splitByTime(double train_fraction, double validation_fraction = 0.0) const;
 
     private:
         NetworkConfig config_;

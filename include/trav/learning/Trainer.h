@@ -5,10 +5,17 @@
 ///
 /// The output folder holds, when done: the model (model.yaml + weights.pt, ModelFiles.h), `training.yaml`
 /// (the config), `losses.csv` (one row per step: epoch, step, lambda, l_contrast, l_cluster, l_unlabel,
-/// loss, lr), `loss_curve.png`, and `checkpoint/` (model, optimizer.pt, state.yaml: the last finished
-/// epoch). A resumed run continues after the checkpoint's epoch with the same config (the queues and
-/// prototypes are rebuilt, they are not saved). A NaN / inf loss stops the run: the last good checkpoint is
-/// kept and the result says why.
+/// loss, lr, val_auroc -- the last only on an epoch's last row, when the config validates), `loss_curve.png`
+/// (the loss terms, and below them the validation AUROC per epoch), and `checkpoint/` (model, optimizer.pt,
+/// state.yaml: the last finished epoch and the best validation so far; `best/`: the best epoch's model). A
+/// resumed run continues after the checkpoint's epoch with the same config (the queues and prototypes are
+/// rebuilt, they are not saved). A NaN / inf loss stops the run: the last good checkpoint is kept and the
+/// result says why.
+///
+/// Validation (TrainingConfig::validation_fraction > 0): after every epoch, the held-out end of each training
+/// folder is scored by the similarity to the traversable prototypes of that moment against its own
+/// self-supervised labels (ValidationScore.h; never ground truth, never test frames). The saved model is then
+/// the best epoch's, and with early_stopping_patience the run ends once that many epochs brought no gain.
 
 #include "trav/learning/TrainingConfig.h"
 
@@ -34,6 +41,8 @@ namespace trav::learning
         double learning_rate = 0;
         double bevs_per_second = 0;  ///< training throughput of this run so far
         double eta_s = 0;            ///< estimated time left [s]
+        /// \brief The latest epoch's validation AUROC (NaN before the first validation or without validation).
+        double validation_auroc = 0;
     };
     using ProgressCallback = std::function<void(const TrainingProgress &)>;
 
@@ -48,6 +57,11 @@ namespace trav::learning
         double seconds = 0;
         double bevs_per_second = 0;
         std::string model_dir;    ///< where the model is (the output folder; empty when diverged)
+        /// \brief The best validation AUROC and the epoch (1-based) that reached it: the saved model's. NaN and 0
+        /// without validation.
+        double best_validation_auroc = 0;
+        int best_epoch = 0;
+        bool stopped_early = false;  ///< early_stopping_patience epochs brought no gain: stopped before `epochs`
     };
 
     /// \brief One training run.
@@ -65,6 +79,8 @@ namespace trav::learning
 
         /// \brief Frame indices of the held-out part (for evaluation).
         const std::vector<std::size_t> &testFrames() const;
+        /// \brief Frame indices held out of the training part to validate on (empty without validation).
+        const std::vector<std::size_t> &validationFrames() const;
 
     private:
         struct State;
@@ -73,6 +89,7 @@ namespace trav::learning
         std::string out_dir_;
         std::string device_;
         std::vector<std::size_t> train_frames_;
+        std::vector<std::size_t> validation_frames_;
         std::vector<std::size_t> test_frames_;
     };
 }  // namespace trav::learning

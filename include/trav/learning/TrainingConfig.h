@@ -107,6 +107,15 @@ namespace trav::learning
         double poly_power = 0.9;
         double weight_decay = 0.0;      ///< Adam's L2 penalty (>= 0)
         double train_fraction = 0.6;    ///< the first 60 % of each folder's frames in time order train (0, 1)
+        /// \brief The last part of each folder's training frames (in time order) held out to validate after
+        /// every epoch, in [0, 0.9]; 0 = no validation. Validation AUROC = how well the similarity to the
+        /// traversable prototypes separates those frames' own self-supervised labels (never ground truth).
+        double validation_fraction = 0.0;
+        /// \brief Validation frames scored per epoch at most (evenly spaced among them), >= 1.
+        int validation_max_frames = 32;
+        /// \brief Stop after this many epochs without a validation AUROC better than the best so far by more
+        /// than 1e-4 (0 = never stop early); the saved model is the best epoch's. Needs validation_fraction > 0.
+        int early_stopping_patience = 0;
         std::uint64_t seed = 1;         ///< weights, shuffling, sampling and augmentation follow from it
         /// \brief Batches per epoch at most (0 = all training frames): bounds CPU runs.
         int max_steps_per_epoch = 0;
