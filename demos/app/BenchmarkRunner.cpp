@@ -49,8 +49,7 @@ namespace trav::app
         ob::ScopedState<ob::SE2StateSpace> toState(const ob::StateSpacePtr &space, const curves::Pose2D &pose)
         {
             ob::ScopedState<ob::SE2StateSpace> state(space);
-            state->setXY(pose.x, pose.y);
-            state->setYaw(pose.yaw);
+            curves::setPose(state.get(), pose);  // the yaw wrapped into OMPL's [-pi, pi)
             return state;
         }
 

@@ -73,18 +73,6 @@ namespace trav::planners
         {
             return dynamic_cast<const ob::SE2StateSpace *>(space.get()) != nullptr;
         }
-
-        /// Sets an SE(2) state; the yaw [rad] is brought into OMPL's SO(2) range [-pi, pi) (curves::wrapAngle
-        /// gives (-pi, pi], and a yaw of +pi fails SO2StateSpace::satisfiesBounds in OMPL 1.5.2).
-        void setPose(ob::State *state, double x, double y, double yaw)
-        {
-            double wrapped = curves::wrapAngle(yaw);
-            if (wrapped >= M_PI)
-                wrapped -= 2.0 * M_PI;
-            auto *se2 = state->as<SE2State>();
-            se2->setXY(x, y);
-            se2->setYaw(wrapped);
-        }
     }  // namespace
 
     struct HybridAStar::Impl
@@ -494,7 +482,7 @@ namespace trav::planners
                 ob::State *work = si->allocState();
                 for (std::size_t i = 1; i + 1 < tail.size(); ++i)
                 {
-                    setPose(work, tail[i].x, tail[i].y, tail[i].yaw);
+                    curves::setPose(work, tail[i].x, tail[i].y, tail[i].yaw);
                     path->append(work);
                 }
                 si->freeState(work);
@@ -769,7 +757,7 @@ namespace trav::planners
             for (std::int64_t iy = 0; iy < ny; ++iy)
                 for (std::int64_t ix = 0; ix < nx; ++ix)
                 {
-                    setPose(probe, xmin + (ix + 0.5) * cell, ymin + (iy + 0.5) * cell, 0.0);
+                    curves::setPose(probe, xmin + (ix + 0.5) * cell, ymin + (iy + 0.5) * cell, 0.0);
                     const double c = opt.stateCost(probe).value();
                     // "Blocking nothing": non-finite or negative samples count as free.
                     const float v = (std::isfinite(c) && c > 0.0) ? static_cast<float>(c) : 0.0F;
@@ -1137,7 +1125,7 @@ namespace trav::planners
                 const int existing = im.index.find(cell);
                 if (existing >= 0 && im.nodes[static_cast<std::size_t>(existing)].closed)
                     continue;
-                setPose(scratch, x, y, root_yaw + k * im.bin_size);
+                curves::setPose(scratch, x, y, root_yaw + k * im.bin_size);
                 // Cheap rejections first: the end state, then the cost, then (only for an improvement) the
                 // motion, whose check (by the space information's motion validator) is the expensive one.
                 // (Deferring the motion check and heuristic until a child is popped was measured slower:
@@ -1164,7 +1152,7 @@ namespace trav::planners
                     bool valid = true;
                     for (std::size_t i = 0; valid && i + 1 < count; ++i)
                     {
-                        setPose(probe, parent.x + poses[i].dx, parent.y + poses[i].dy, parent_yaw + poses[i].dyaw);
+                        curves::setPose(probe, parent.x + poses[i].dx, parent.y + poses[i].dy, parent_yaw + poses[i].dyaw);
                         valid = si_->isValid(probe);
                     }
                     if (!valid)

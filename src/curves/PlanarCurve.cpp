@@ -21,6 +21,18 @@ namespace trav::curves
         return angle >= M_PI ? angle - 2.0 * M_PI : angle;  // OMPL's SO(2) range is [-pi, pi)
     }
 
+    void setPose(ob::State *state, double x, double y, double yaw)
+    {
+        auto *se2 = state->as<ob::SE2StateSpace::StateType>();
+        se2->setXY(x, y);
+        se2->setYaw(wrapAngle(yaw));
+    }
+
+    void setPose(ob::State *state, const Pose2D &pose)
+    {
+        setPose(state, pose.x, pose.y, pose.yaw);
+    }
+
     namespace
     {
         // OMPL 1.5.2 has no getter for the turning radius; distance() is rho times the normalised

@@ -100,4 +100,23 @@ namespace trav::curves
         EXPECT_NEAR(wrapAngle(3.0 * M_PI / 2.0), -M_PI / 2.0, 1e-12);
         EXPECT_NEAR(wrapAngle(0.25), 0.25, 1e-15);
     }
+
+    TEST(SetPose, WrapsTheYawIntoTheSpacesBounds)
+    {
+        auto space = std::make_shared<ob::ReedsSheppStateSpace>(2.0);
+        ob::RealVectorBounds bounds(2);
+        bounds.setLow(-10);
+        bounds.setHigh(10);
+        space->setBounds(bounds);
+        ob::ScopedState<ob::SE2StateSpace> s(space);
+        for (const double yaw : {-3.141592654, 3.15, M_PI, 7.0, -7.0})
+        {
+            setPose(s.get(), Pose2D{1.0, -2.0, yaw});
+            EXPECT_TRUE(space->satisfiesBounds(s.get())) << yaw;
+            EXPECT_NEAR(std::cos(s->getYaw()), std::cos(yaw), 1e-9) << yaw;
+            EXPECT_NEAR(std::sin(s->getYaw()), std::sin(yaw), 1e-9) << yaw;
+            EXPECT_EQ(s->getX(), 1.0);
+            EXPECT_EQ(s->getY(), -2.0);
+        }
+    }
 }  // namespace trav::curves

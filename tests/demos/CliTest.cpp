@@ -116,6 +116,26 @@ namespace trav
         EXPECT_NEAR(px, 35.0, 1e-6);
     }
 
+    // A yaw just outside OMPL's [-pi, pi) (pi rounded to 9 digits, or 3.15) is the same heading: it plans.
+    TEST_F(CliTest, YawsOutsideOmplsRangeAreWrappedAndPlan)
+    {
+        const Outcome outcome = runCommand("plan --map " + map_ + " --start 5,10,-3.141592654 --goal 35,10,3.15 "
+                                           "--planner hybrid_astar --space reeds_shepp --turning-radius 4 --time 5 --out " + out());
+        ASSERT_EQ(outcome.exit_code, 0) << outcome.output;
+        std::ifstream summary_file(out() + "/summary.json");
+        EXPECT_TRUE(nlohmann::json::parse(summary_file)["solved"].get<bool>());
+        std::ifstream csv(out() + "/path.csv");
+        std::string line;
+        std::getline(csv, line);
+        while (std::getline(csv, line))
+        {
+            double x = 0, y = 0, yaw = 0;
+            ASSERT_EQ(std::sscanf(line.c_str(), "%lf,%lf,%lf", &x, &y, &yaw), 3) << line;
+            EXPECT_GE(yaw, -M_PI) << line;
+            EXPECT_LT(yaw, M_PI) << line;
+        }
+    }
+
     TEST_F(CliTest, BadInputsExitWithTwoNameTheProblemAndWriteNothing)
     {
         fs::create_directories(dir_ / "broken");

@@ -78,4 +78,11 @@ namespace trav::curves
 
     /// \brief Wraps an angle to [-pi, pi) [rad], OMPL's SO(2) range.
     double wrapAngle(double angle);
+
+    /// \brief Sets a state of an SE(2) space (SE2, Dubins, Reeds-Shepp): x, y [m] as given, the yaw [rad] wrapped
+    /// into [-pi, pi), so that any yaw a user or a file gives (3.15, -3.141592654, 7) satisfies the space's bounds.
+    /// Finite input expected: callers validate what they read.
+    void setPose(ompl::base::State *state, double x, double y, double yaw);
+    /// \brief setPose() from a Pose2D.
+    void setPose(ompl::base::State *state, const Pose2D &pose);
 }  // namespace trav::curves
