@@ -12,7 +12,9 @@
 
 #include <nlohmann/json.hpp>
 
+#include <cmath>
 #include <cstdio>
+#include <filesystem>
 #include <iomanip>
 #include <iostream>
 #include <memory>
@@ -22,6 +24,9 @@ namespace trav::app
 {
     namespace
     {
+        /// The longest time limit trav plan accepts [s]: a bound, not a default (--time).
+        constexpr double kMaxPlanningTime = 3600.0;
+
         struct PlanCommandOptions
         {
             std::string map;
@@ -107,8 +112,11 @@ namespace trav::app
             request.time_limit = cli.time;
             request.goal_tolerance = cli.goal_tolerance;
             request.seed = cli.seed;
-            if (!(cli.time > 0.0))
-                throw InputError("--time must be > 0 [s]");
+            if (!(std::isfinite(cli.time) && cli.time > 0.0 && cli.time <= kMaxPlanningTime))
+                throw InputError("--time: must be finite, > 0 and <= " + std::to_string(kMaxPlanningTime) +
+                                 " [s], got " + std::to_string(cli.time));
+            if (!(std::isfinite(cli.goal_tolerance) && cli.goal_tolerance >= 0.0))
+                throw InputError("--goal-tolerance: must be finite and >= 0, got " + std::to_string(cli.goal_tolerance));
             requireKnownPlanner(cli.planner);
 
             PlanningJob job(cli.map, request.options);
@@ -120,6 +128,8 @@ namespace trav::app
             const PlanResult result = job.solve(request);
             if (result.solved)
                 io::writeTextFileAtomically(cli.out + "/path.csv", pathCsv(result.densified));
+            else
+                std::filesystem::remove(cli.out + "/path.csv");  // an earlier plan's path is not this one's
             renderPlan(job, request, result, cli.out + "/plan.png");
             io::writeTextFileAtomically(cli.out + "/summary.json", summaryJson(cli, request, result, job).dump(2) + "\n");
 

@@ -377,7 +377,10 @@ namespace trav::learning
                 last_auroc = validate(net, dataset, validation_frames, bank, device).auroc;
                 if (!log.empty())
                     log.back().val_auroc = last_auroc;
-                if (std::isfinite(last_auroc) && (best_epoch == 0 || last_auroc > best_auroc + kValidationGain))
+                // Only the method's own model competes: not an epoch of eq. 12's warm-up (lambda < 1), whose
+                // self-supervised validation is already high because the labelled classes are easy to separate.
+                const bool candidate = lambda >= 1.0 || epoch + 1 == config_.epochs;
+                if (candidate && std::isfinite(last_auroc) && (best_epoch == 0 || last_auroc > best_auroc + kValidationGain))
                 {
                     best_auroc = last_auroc;
                     best_epoch = epoch + 1;

@@ -160,6 +160,10 @@ namespace trav
             {"plan --map " + map_ + " --start 5,10,0 --goal 35,10,0 --footprint 4,-2,1", "width"},
             {"plan --map " + map_ + " --start 5,10,0 --goal 35,10,0 --turning-radius 0", "turning_radius"},
             {"plan --map " + map_ + " --start 5,10,0", "--goal"},
+            {"plan --map " + map_ + " --start 5,10,0 --goal 35,10,0 --time inf", "--time"},
+            {"plan --map " + map_ + " --start 5,10,0 --goal 35,10,0 --time 1e9", "--time"},
+            {"plan --map " + map_ + " --start 5,10,0 --goal 35,10,0 --goal-tolerance nan", "--goal-tolerance"},
+            {"plan --map " + map_ + " --start 5,10,0 --goal 35,10,0 --goal-tolerance -1", "--goal-tolerance"},
         };
         for (const auto &c : cases)
         {

@@ -1,5 +1,5 @@
 # trav::labels tests. Real data (RELLIS-3D, TRADR) is read from TRAV_SHARED_DATA_DIR and skipped when absent;
-# the simulator's drives are scored only when trav::sim is built (TRAV_BUILD_SIMULATOR).
+# the simulator's drives are scored only when trav::sim is built (TRAV_BUILD_PERCEPTION).
 set(TRAV_LABELS_TEST_SOURCES
   LabelGridTest.cpp
   WheelTrackLabellerTest.cpp

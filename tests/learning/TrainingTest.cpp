@@ -140,6 +140,7 @@ namespace trav::learning
         config.train_fraction = 0.9;       // 9 of 10 frames ...
         config.validation_fraction = 0.3;  // ... of which the last 3 validate
         config.early_stopping_patience = 2;
+        config.loss.warmup_epochs = 1;  // epochs 2.. compete (lambda = 1)
         Trainer trainer(config, {data_dir}, out);
         ASSERT_EQ(trainer.validationFrames().size(), 3u);
         std::vector<double> seen;
@@ -147,7 +148,7 @@ namespace trav::learning
         ASSERT_FALSE(result.diverged) << result.message;
         std::cout << result.message << "\n";
         EXPECT_TRUE(std::isnan(seen.front()));  // nothing validated before the first epoch ends
-        ASSERT_GE(result.best_epoch, 1);
+        ASSERT_GE(result.best_epoch, 2);  // not the warm-up epoch
         EXPECT_LE(result.best_epoch, result.epochs_done);
         EXPECT_GE(result.best_validation_auroc, 0.0);
         EXPECT_LE(result.best_validation_auroc, 1.0);
@@ -176,7 +177,8 @@ namespace trav::learning
             EXPECT_EQ(!rows[i].second.empty(), epoch_end) << "row " << i;
             if (!rows[i].second.empty())
             {
-                best = std::max(best, std::stod(rows[i].second));
+                if (rows[i].first >= config.loss.warmup_epochs)  // past the warm-up: competes for the best
+                    best = std::max(best, std::stod(rows[i].second));
                 ++validated;
             }
         }

@@ -15,7 +15,8 @@
 /// Validation (TrainingConfig::validation_fraction > 0): after every epoch, the held-out end of each training
 /// folder is scored by the similarity to the traversable prototypes of that moment against its own
 /// self-supervised labels (ValidationScore.h; never ground truth, never test frames). The saved model is then
-/// the best epoch's, and with early_stopping_patience the run ends once that many epochs brought no gain.
+/// the best epoch's among those after eq. 12's warm-up, and with early_stopping_patience the run ends once that
+/// many epochs brought no gain.
 
 #include "trav/learning/TrainingConfig.h"
 
