@@ -183,7 +183,12 @@ namespace trav::learning
         torch::optim::Adam optimizer(net->parameters(),
                                      torch::optim::AdamOptions(config_.learning_rate).weight_decay(config_.weight_decay));
         int first_epoch = 0;
-        double best_auroc = kNaN;  // the best validation so far and its epoch (1-based; 0 = none)
+        // The best validation AUROC so far, the last epoch that raised it by more than kValidationGain (early
+        // stopping counts from there) and the saved model's epoch: the latest within kValidationGain of the best,
+        // since a self-supervised validation often saturates (1.0) and the later model has trained longer.
+        // Epochs are 1-based; 0 = none.
+        double best_auroc = kNaN;
+        int improved_epoch = 0;
         int best_epoch = 0;
         std::vector<StepLog> log;
         if (resume)
@@ -201,10 +206,11 @@ namespace trav::learning
                 torch::load(optimizer, (checkpoint / kOptimizerFile).string());
                 const YAML::Node state = YAML::LoadFile(state_file);
                 first_epoch = state["epochs_done"].as<int>();
-                if (state["best_validation_auroc"] && state["best_epoch"])
+                if (state["best_validation_auroc"] && state["best_epoch"] && state["improved_epoch"])
                 {
                     best_auroc = state["best_validation_auroc"].as<double>();
                     best_epoch = state["best_epoch"].as<int>();
+                    improved_epoch = state["improved_epoch"].as<int>();
                 }
             }
             catch (const std::exception &e)
@@ -380,14 +386,20 @@ namespace trav::learning
                 // Only the method's own model competes: not an epoch of eq. 12's warm-up (lambda < 1), whose
                 // self-supervised validation is already high because the labelled classes are easy to separate.
                 const bool candidate = lambda >= 1.0 || epoch + 1 == config_.epochs;
-                if (candidate && std::isfinite(last_auroc) && (best_epoch == 0 || last_auroc > best_auroc + kValidationGain))
+                if (candidate && std::isfinite(last_auroc))
                 {
-                    best_auroc = last_auroc;
-                    best_epoch = epoch + 1;
-                    saveModel(net, (checkpoint / kBestDir).string());
+                    if (improved_epoch == 0 || last_auroc > best_auroc + kValidationGain)
+                        improved_epoch = epoch + 1;
+                    if (best_epoch == 0 || last_auroc > best_auroc)
+                        best_auroc = last_auroc;
+                    if (last_auroc >= best_auroc - kValidationGain)
+                    {
+                        best_epoch = epoch + 1;
+                        saveModel(net, (checkpoint / kBestDir).string());
+                    }
                 }
-                stop_early = config_.early_stopping_patience > 0 && best_epoch > 0 &&
-                             epoch + 1 - best_epoch >= config_.early_stopping_patience && epoch + 1 < config_.epochs;
+                stop_early = config_.early_stopping_patience > 0 && improved_epoch > 0 &&
+                             epoch + 1 - improved_epoch >= config_.early_stopping_patience && epoch + 1 < config_.epochs;
             }
             if ((epoch + 1) % config_.checkpoint_every_epochs == 0 || epoch + 1 == config_.epochs || stop_early)
             {
@@ -398,7 +410,8 @@ namespace trav::learning
                 state << "epochs_done: " << epoch + 1 << "\nsteps_done: " << step << "\nseed: " << config_.seed << "\n"
                       << std::setprecision(9);
                 if (best_epoch > 0)
-                    state << "best_validation_auroc: " << best_auroc << "\nbest_epoch: " << best_epoch << "\n";
+                    state << "best_validation_auroc: " << best_auroc << "\nbest_epoch: " << best_epoch
+                          << "\nimproved_epoch: " << improved_epoch << "\n";
                 writeTextAtomically((checkpoint / kStateFile).string(), state.str());
                 writeTextAtomically((out / kLossesFile).string(), lossesCsv(log));
             }

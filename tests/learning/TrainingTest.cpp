@@ -153,10 +153,7 @@ namespace trav::learning
         EXPECT_GE(result.best_validation_auroc, 0.0);
         EXPECT_LE(result.best_validation_auroc, 1.0);
         if (result.stopped_early)
-        {
-            EXPECT_EQ(result.epochs_done - result.best_epoch, config.early_stopping_patience);
             EXPECT_LT(result.epochs_done, config.epochs);
-        }
         else
             EXPECT_EQ(result.epochs_done, config.epochs);
 
@@ -171,6 +168,7 @@ namespace trav::learning
         ASSERT_FALSE(rows.empty());
         double best = -1;
         int validated = 0;
+        std::vector<double> per_epoch;
         for (std::size_t i = 0; i < rows.size(); ++i)
         {
             const bool epoch_end = i + 1 == rows.size() || rows[i + 1].first != rows[i].first;
@@ -179,11 +177,31 @@ namespace trav::learning
             {
                 if (rows[i].first >= config.loss.warmup_epochs)  // past the warm-up: competes for the best
                     best = std::max(best, std::stod(rows[i].second));
+                per_epoch.push_back(std::stod(rows[i].second));
                 ++validated;
             }
         }
         EXPECT_EQ(validated, result.epochs_done);
-        EXPECT_NEAR(best, result.best_validation_auroc, 1e-4);
+        EXPECT_NEAR(best, result.best_validation_auroc, 1e-6);
+        // The saved epoch is the latest within 1e-4 of the best; early stopping counts from the last real gain.
+        ASSERT_EQ(per_epoch.size(), static_cast<std::size_t>(result.epochs_done));
+        EXPECT_GE(per_epoch[result.best_epoch - 1], best - 1e-4 - 1e-6);
+        for (int e = result.best_epoch + 1; e <= result.epochs_done; ++e)
+            EXPECT_LT(per_epoch[e - 1], best - 1e-4 + 1e-6) << "epoch " << e;
+        if (result.stopped_early)
+        {
+            int improved = 0;
+            double so_far = -1;
+            for (int e = config.loss.warmup_epochs + 1; e <= result.epochs_done; ++e)
+                if (improved == 0 || per_epoch[e - 1] > so_far + 1e-4)
+                {
+                    improved = e;
+                    so_far = std::max(so_far, per_epoch[e - 1]);
+                }
+                else
+                    so_far = std::max(so_far, per_epoch[e - 1]);
+            EXPECT_EQ(result.epochs_done - improved, config.early_stopping_patience);
+        }
 
         // The saved model is the best epoch's: the same weights as checkpoint/best.
         const auto weightsLine = [](const fs::path &model_yaml) {

@@ -58,8 +58,8 @@ namespace trav::learning
         double seconds = 0;
         double bevs_per_second = 0;
         std::string model_dir;    ///< where the model is (the output folder; empty when diverged)
-        /// \brief The best validation AUROC and the epoch (1-based) that reached it: the saved model's. NaN and 0
-        /// without validation.
+        /// \brief The best validation AUROC, and the saved model's epoch (1-based): the latest within 1e-4 of the
+        /// best. NaN and 0 without validation.
         double best_validation_auroc = 0;
         int best_epoch = 0;
         bool stopped_early = false;  ///< early_stopping_patience epochs brought no gain: stopped before `epochs`

@@ -114,8 +114,9 @@ namespace trav::learning
         /// \brief Validation frames scored per epoch at most (evenly spaced among them), >= 1.
         int validation_max_frames = 32;
         /// \brief Stop after this many epochs without a validation AUROC better than the best so far by more
-        /// than 1e-4 (0 = never stop early); the saved model is the best epoch's. Only epochs after eq. 12's
-        /// warm-up (lambda = 1; or the last epoch) compete. Needs validation_fraction > 0.
+        /// than 1e-4 (0 = never stop early). With validation the saved model is the latest epoch within 1e-4 of
+        /// the best (a self-supervised validation often saturates at 1). Only epochs after eq. 12's warm-up
+        /// (lambda = 1; or the last epoch) compete. Needs validation_fraction > 0.
         int early_stopping_patience = 0;
         std::uint64_t seed = 1;         ///< weights, shuffling, sampling and augmentation follow from it
         /// \brief Batches per epoch at most (0 = all training frames): bounds CPU runs.
