@@ -4,6 +4,10 @@
 #include "Commands.h"
 
 #include "trav/core/Error.h"
+#ifdef TRAV_HAVE_PERCEPTION
+#include "trav/dataset/BevDataset.h"
+#include "trav/drive/Drive.h"
+#endif
 #include "trav/eval/DriveEvaluation.h"
 #include "trav/eval/EvaluationReport.h"
 #include "trav/eval/Reliability.h"
@@ -68,6 +72,21 @@ namespace trav::app
             eval::DriveScoringOptions options;
             options.method = cli.method;
             throwIfInvalid(options, "trav eval");
+#ifdef TRAV_HAVE_PERCEPTION
+            // A drive without gt/ but with per-point labels (RELLIS-3D) is scored against those labels rasterised
+            // to the BEV, exactly as `trav bev` scores its labels against them.
+            std::optional<drive::Drive> drive;
+            if (eval::truthIsPointLabelsOnly(cli.drive))
+            {
+                drive.emplace(drive::Drive::open(cli.drive));
+                options.ground_truth = [&drive](const std::string &stem) {
+                    for (const drive::Frame &frame : drive->frames())
+                        if (frame.stem == stem)
+                            return dataset::pointLabelTruth(*drive, frame);
+                    return cv::Mat();
+                };
+            }
+#endif
             const std::string out =
                 cli.out.empty() ? (std::filesystem::path(cli.prediction) / "eval").string() : cli.out;
             std::optional<ProgressBar> bar;
@@ -90,7 +109,7 @@ namespace trav::app
         auto options = std::make_shared<EvalOptions>();
         CLI::App *command = app.add_subcommand(
             "eval", "score a prediction folder against a drive's gt/ (AUROC, AP, F1 at tau*, coverage)");
-        command->add_option("--drive", options->drive, "drive folder (trav-drive/1, with gt/)")->required();
+        command->add_option("--drive", options->drive, "drive folder (trav-drive/1, with gt/ or per-point labels)")->required();
         command->add_option("--pred", options->prediction, "prediction folder (traversability/<stem>.png, run.json)")
             ->required();
         command->add_option("--out", options->out, "output folder (default: <pred>/eval)");

@@ -78,6 +78,14 @@ namespace trav::dataset
             return ids;
         }
 
+        cv::Mat truthFromPointLabels(const drive::Drive &drive, const drive::Frame &frame, const drive::PointCloud &sweep,
+                                     const std::vector<Eigen::Vector3f> &points_vehicle, const DatasetOptions &options,
+                                     const labels::LabelGrid &grid)
+        {
+            return labels::groundTruthFromPointLabels(points_vehicle, pointClassIds(drive, frame, sweep),
+                                                      *drive.spec().point_labels, options.point_truth, grid);
+        }
+
         std::string indexText(const std::vector<DatasetFrame> &frames)
         {
             std::ostringstream text;
@@ -181,6 +189,18 @@ namespace trav::dataset
         return "none";
     }
 
+    cv::Mat pointLabelTruth(const drive::Drive &drive, const drive::Frame &frame, const DatasetOptions &options)
+    {
+        throwIfInvalid(options, "dataset options");
+        if (!drive.spec().point_labels)
+            throw InputError(drive.folder() + ": drive.yaml declares no point labels to take the ground truth from");
+        const drive::PointCloud sweep = drive.loadSweep(frame);
+        const labels::LabelGrid grid(options.bev.rows, options.bev.resolution);
+        return truthFromPointLabels(drive, frame, sweep,
+                                    labels::pointsInVehicleFrame(sweep.xyz, drive.spec().lidar.T_vehicle_lidar), options,
+                                    grid);
+    }
+
     DatasetSummary buildDataset(const drive::Drive &drive, const std::string &out_folder,
                                 const DatasetOptions &options, const FrameObserver &observer)
     {
@@ -220,8 +240,7 @@ namespace trav::dataset
             if (summary.truth == TruthSource::BevImages)
                 truth = drive.loadGroundTruth(frame);
             else if (summary.truth == TruthSource::PointLabels)
-                truth = labels::groundTruthFromPointLabels(points, pointClassIds(drive, frame, sweep),
-                                                           *spec.point_labels, options.point_truth, grid);
+                truth = truthFromPointLabels(drive, frame, sweep, points, options, grid);
             if (!truth.empty() && truth.size() != labels.labels.size())
                 throw InputError(drive.pathOf(spec.gt ? spec.gt->folder + "/" + frame.stem + ".png" : frame.stem) +
                                  ": ground truth is " + std::to_string(truth.cols) + " x " +

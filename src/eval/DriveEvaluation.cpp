@@ -78,6 +78,12 @@ namespace trav::eval
         return {};
     }
 
+    bool truthIsPointLabelsOnly(const std::string &drive_folder)
+    {
+        const detail::DriveLayout layout = detail::readDriveLayout(drive_folder);
+        return layout.declares_point_labels && !layout.declares_gt;
+    }
+
     DriveEvaluation scoreDrive(const std::string &drive_folder, const std::string &prediction_folder,
                                const DriveScoringOptions &options, const FrameProgress &progress)
     {
@@ -120,10 +126,15 @@ namespace trav::eval
         for (std::size_t i = 0; i < frames.size(); ++i)
         {
             const std::string &stem = frames[i].stem;
-            const std::string gt_path = (gt_folder / (stem + ".png")).string();
             const std::string prediction_path = (fs::path(traversability) / (stem + ".png")).string();
             const bool has_prediction = predicted.count(stem) > 0;
-            const bool has_gt = fs::exists(gt_path, error);
+            cv::Mat given_gt;
+            if (options.ground_truth)
+                given_gt = options.ground_truth(stem);
+            const std::string gt_path = options.ground_truth
+                                            ? "of frame '" + stem + "' (from the drive's point labels)"
+                                            : (gt_folder / (stem + ".png")).string();
+            const bool has_gt = options.ground_truth ? !given_gt.empty() : fs::exists(gt_path, error);
             if (!has_gt)
             {
                 if (has_prediction)
@@ -133,7 +144,13 @@ namespace trav::eval
             }
             else
             {
-                const cv::Mat gt = readGroundTruthPng(gt_path, options.bev_cells);
+                if (options.ground_truth && (given_gt.type() != CV_8UC1 ||
+                                             (options.bev_cells > 0 && (given_gt.rows != options.bev_cells ||
+                                                                        given_gt.cols != options.bev_cells))))
+                    throw InputError("ground truth " + gt_path + ": not an 8-bit single-channel image of " +
+                                     std::to_string(options.bev_cells) + " x " + std::to_string(options.bev_cells) +
+                                     " cells");
+                const cv::Mat gt = options.ground_truth ? given_gt : readGroundTruthPng(gt_path, options.bev_cells);
                 if (!has_prediction)
                 {
                     ++evaluation.frames_missing;

@@ -166,7 +166,9 @@ namespace trav::eval::detail
             if (!gt.IsMap() || !gt["folder"])
                 throw InputError("'" + path + "': field 'gt' must be a mapping with 'folder'");
             layout.gt_folder = stringField(gt["folder"], "gt.folder", path);
+            layout.declares_gt = true;
         }
+        layout.declares_point_labels = static_cast<bool>(root["point_labels"]);
         return layout;
     }
 }  // namespace trav::eval::detail

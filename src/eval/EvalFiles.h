@@ -36,6 +36,8 @@ namespace trav::eval::detail
         std::string name;                       ///< `name` (empty when no drive.yaml)
         std::string frames_file = "frames.csv"; ///< `frames`
         std::string gt_folder = "gt";           ///< `gt.folder`
+        bool declares_gt = false;               ///< drive.yaml has `gt`
+        bool declares_point_labels = false;     ///< drive.yaml has `point_labels`
     };
 
     /// \brief Reads `drive_folder/drive.yaml` when it exists (defaults otherwise).

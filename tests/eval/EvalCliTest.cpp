@@ -9,6 +9,8 @@
 #include <gtest/gtest.h>
 
 #include <cstdio>
+#include <filesystem>
+#include <unistd.h>
 #include <fstream>
 
 namespace trav::eval
@@ -107,5 +109,30 @@ namespace trav::eval
             EXPECT_EQ(outcome.exit_code, 2) << outcome.output;
             EXPECT_FALSE(fs::exists(tiny_.pred / "eval"));
         }
+
+#ifdef TRAV_TEST_POINT_LABEL_TRUTH
+        // RELLIS-3D's frame has per-point labels and no gt/: trav eval rasterises them to the BEV, as trav bev
+        // does for its label precision. A constant prediction ranks nothing: AUROC exactly 0.5.
+        TEST(EvalCliRealData, ScoresARellisFrameAgainstItsPointLabels)
+        {
+            const fs::path drive = fs::path(TRAV_SHARED_DATA_DIR) / "rellis3d-frame";
+            if (!fs::exists(drive / "drive.yaml"))
+                GTEST_SKIP() << "shared data not found at " << drive;
+            const fs::path pred = fs::temp_directory_path() / ("trav_eval_rellis_" + std::to_string(::getpid()));
+            fs::remove_all(pred);
+            fs::create_directories(pred / "traversability");
+            test::writeImage(pred / "traversability" / "000104.png", 300, 300, CV_8UC1, 200);
+            const Outcome outcome = runCommand("eval --drive " + drive.string() + " --pred " + pred.string());
+            ASSERT_EQ(outcome.exit_code, 0) << outcome.output;
+            std::ifstream in(pred / "eval" / "metrics.json");
+            const nlohmann::json json = nlohmann::json::parse(in);
+            EXPECT_EQ(json["frames"]["scored"].get<int>(), 1);
+            EXPECT_GT(json["cells"]["positives"].get<long>(), 1000);
+            EXPECT_GT(json["cells"]["negatives"].get<long>(), 100);
+            EXPECT_DOUBLE_EQ(json["auroc"].get<double>(), 0.5);
+            EXPECT_DOUBLE_EQ(json["coverage"].get<double>(), 1.0);
+            fs::remove_all(pred);
+        }
+#endif
     }  // namespace
 }  // namespace trav::eval

@@ -102,6 +102,12 @@ namespace trav::dataset
     DatasetSummary buildDataset(const drive::Drive &drive, const std::string &out_folder,
                                 const DatasetOptions &options = {}, const FrameObserver &observer = {});
 
+    /// \brief The ground truth of one frame from the drive's per-point labels, as buildDataset() scores its labels
+    /// against it: the frame's sweep in the vehicle frame, each point's class mapped to traversable / not
+    /// (options.point_truth), rasterised to the options' BEV grid (labels::groundTruthFromPointLabels). CV_8UC1 255 /
+    /// 0 / 128. \throws InputError when the drive has no point labels, or a file of the frame is missing or corrupt.
+    cv::Mat pointLabelTruth(const drive::Drive &drive, const drive::Frame &frame, const DatasetOptions &options = {});
+
     /// \brief A row of index.csv, as readIndex() gives it back.
     struct IndexRow
     {

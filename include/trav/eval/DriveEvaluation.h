@@ -7,6 +7,8 @@
 #include "trav/eval/PredictionImage.h"
 #include "trav/eval/ScoreHistogram.h"
 
+#include <opencv2/core/mat.hpp>
+
 #include <cstdint>
 #include <functional>
 #include <string>
@@ -22,6 +24,10 @@ namespace trav::eval
         int bev_cells = kStandardBevCells;
         /// \brief Method name to report; empty = `method` of the prediction's run.json (if any).
         std::string method;
+        /// \brief When set, a frame's ground truth comes from here (by stem; CV_8UC1 255 traversable, 0 not, 128
+        /// unknown; an empty Mat: none for that frame) instead of `<gt folder>/<stem>.png`: for
+        /// drives whose truth is per-point labels (RELLIS-3D), rasterised by the caller (dataset::pointLabelTruth).
+        std::function<cv::Mat(const std::string &stem)> ground_truth;
 
         /// \brief Empty when valid, else what is wrong.
         std::string validate() const;
@@ -48,6 +54,11 @@ namespace trav::eval
         std::size_t frames_missing = 0;      ///< frames with gt but no prediction (their cells count unscored)
         std::size_t frames_without_gt = 0;   ///< frames with neither gt nor prediction (skipped)
     };
+
+    /// \brief Whether the drive's truth is per-point labels only (drive.yaml declares `point_labels` and no `gt`,
+    /// as RELLIS-3D): scoreDrive() then needs DriveScoringOptions::ground_truth. \throws InputError for a
+    /// malformed drive.yaml.
+    bool truthIsPointLabelsOnly(const std::string &drive_folder);
 
     /// \brief Called after each frame of the drive: (frames done, frames in the drive).
     using FrameProgress = std::function<void(std::size_t done, std::size_t total)>;
