@@ -2,7 +2,7 @@
 # Compares training configs on test drives nobody trained or tuned on (docs/BENCHMARKS.md, "Which cpu.yaml").
 #   scripts/bench-training-configs.sh OUT_DIR CONFIG.yaml...
 # Simulates and builds the BEVs of two training drives (offroad-summer seed 1, mountain-road seed 2; 100 sweeps)
-# and four test drives (other seeds, scenarios, rig and light; 60 sweeps), trains each config on the training
+# and six test drives (other seeds, scenarios, rigs, dusk and night; 60 sweeps), trains each config on the training
 # drives, then per test drive runs the live layer with the adaptive queue (empty at the start) and with the
 # training bank, and scores both against ground truth. Reuses whatever OUT_DIR already holds. Prints one line per
 # run; ~5 minutes per config on 2 cores after ~3 minutes of data.
@@ -24,13 +24,15 @@ sim t2 --scenario offroad-winter --seed 501 --frames 60 --lidar-beams 64 --lidar
   --camera-fov 90 --exposure 0.4 --white-balance 1.2,1,0.8
 sim t3 --scenario material-switch --seed 701 --frames 60
 sim t4 --scenario paved --seed 901 --frames 60 --exposure 0.2 --lidar-beams 64
+sim t5 --scenario offroad-summer --seed 1101 --frames 60 --time-of-day night
+sim t6 --scenario mountain-road --seed 1201 --frames 60 --time-of-day dusk --lidar-beams 32
 for config in "$@"; do
   name=$(basename "$config" .yaml)
   start=$(date +%s)
   [ -f "$E/model-$name/model.yaml" ] || "$T" train --data "$E/s1-bev" --data "$E/m2-bev" --config "$config" \
     --out "$E/model-$name" 2>&1 | grep -v "^\[" | tail -4
   echo "$name trained in $(( $(date +%s) - start )) s"
-  for t in t1 t2 t3 t4; do
+  for t in t1 t2 t3 t4 t5 t6; do
     for mode in adaptive fixed; do
       o="$E/$t-$name-$mode"
       [ -f "$o/eval/metrics.json" ] || { "$T" run --drive "$E/$t" --model "$E/model-$name" --prototypes $mode --out "$o" \

@@ -405,7 +405,7 @@ namespace trav::app
         simulation.seed = options.seed;
         const drive::DriveSpec rig = sim::simulatedRig(simulation);
         const drive::VehicleGeometry &geometry = simulation.vehicle.geometry;
-        const sim::World world = sim::makeWorld(options.scenario, options.seed);
+        const sim::World world = sim::simulatedWorld(simulation);
 
         // Start, goal and the global path.
         ClosedLoopSummary summary;

@@ -32,6 +32,7 @@ namespace trav::app
             double camera_fov = 0.0;  ///< horizontal [deg]; 0: the default focal length
             double exposure = sim::CameraOptions{}.exposure;
             std::string white_balance;  ///< "R,G,B" gains; empty: neutral
+            std::string time_of_day = sim::toString(sim::SimulationOptions{}.time_of_day);
         };
 
         std::string scenarioNames()
@@ -50,6 +51,7 @@ namespace trav::app
             options.frames = cli.frames;
             options.lidar_rate_hz = cli.lidar_rate_hz;
             options.odometry_drift = cli.odometry_drift;
+            options.time_of_day = sim::parseTimeOfDay(cli.time_of_day);
             options.lidar.beams = cli.lidar_beams;
             if (!cli.lidar_elevation.empty())
             {
@@ -73,7 +75,7 @@ namespace trav::app
             sim::simulateDrive(options, cli.out, [&](int, int) { progress.advance(); });
             progress.finish();
             std::cerr << "trav simulate: wrote the drive " << cli.out << " (" << cli.frames << " frames of "
-                      << cli.scenario << ", seed " << cli.seed << "; next: trav bev --drive " << cli.out
+                      << cli.scenario << " at " << cli.time_of_day << ", seed " << cli.seed << "; next: trav bev --drive " << cli.out
                       << " --out DIR)\n";
             return kExitSuccess;
         }
@@ -106,6 +108,9 @@ namespace trav::app
             ->capture_default_str();
         command->add_option("--white-balance", cli->white_balance,
                             "camera gains of the R,G,B channels (default 1,1,1; 1.3,1,0.7: warm)");
+        command->add_option("--time-of-day", cli->time_of_day,
+                            "day (the scenario's light), dusk (low orange sun) or night (moonlight and headlights)")
+            ->capture_default_str();
         command->callback([cli, &run] { run = [cli] { return runSimulate(*cli); }; });
     }
 }  // namespace trav::app

@@ -65,8 +65,8 @@ namespace trav::bev
             if (!std::isfinite(o.crop_radius) || o.crop_radius < half_diagonal)
                 return problem("crop_radius", "finite and at least the BEV's half diagonal", o.crop_radius) +
                        " (half diagonal " + std::to_string(half_diagonal) + " m)";
-            if (o.max_age_sweeps < 1)
-                return problem("max_age_sweeps", ">= 1", o.max_age_sweeps);
+            if (o.max_age_sweeps < 0)
+                return problem("max_age_sweeps", ">= 0 (0: no limit)", o.max_age_sweeps);
             if (!nonNegativeFinite(o.max_age_s))
                 return problem("max_age_s", "finite and >= 0 (0: no limit)", o.max_age_s);
             if (o.max_voxels == 0 || o.max_voxels > kMaxVoxels)

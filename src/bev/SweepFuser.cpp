@@ -96,7 +96,6 @@ namespace trav::bev
         explicit Impl(const BevOptions &o) : options(o), store(o.voxel_size, o.max_voxels, o.crop_radius)
         {
             live.radius2 = static_cast<float>(o.crop_radius * o.crop_radius);
-            voxels_by_age.assign(static_cast<std::size_t>(o.max_age_sweeps), 0);
         }
 
         BevOptions options;
@@ -104,7 +103,7 @@ namespace trav::bev
         detail::Liveness live;                                ///< as of the last add()
         std::uint32_t sweep = 0;                              ///< the newest sweep's number (1 = the first)
         std::deque<std::pair<std::uint32_t, double>> stamps;  ///< (sweep, stamp) of the sweeps kept
-        std::vector<std::size_t> voxels_by_age;               ///< scratch of makeRoomFor()
+        std::vector<std::size_t> voxels_by_age;               ///< scratch of makeRoomFor(): live voxels by age
         // Scratch of insert(): the points in the odom frame, binned by tile (a counting sort).
         std::vector<Eigen::Vector3f> odom_points;
         std::vector<std::uint32_t> key_of_point;
@@ -128,10 +127,12 @@ namespace trav::bev
     std::uint32_t SweepFuser::Impl::oldestSweepToKeep(double stamp)
     {
         const auto max_age = static_cast<std::uint32_t>(options.max_age_sweeps);
-        const std::uint32_t by_count = sweep >= max_age ? sweep - max_age + 1 : 1;
+        const std::uint32_t by_count = max_age > 0 && sweep >= max_age ? sweep - max_age + 1 : 1;
+        if (options.max_age_s <= 0.0)
+            return by_count;  // no stamps to keep
         stamps.emplace_back(sweep, stamp);
         std::uint32_t keep_from = by_count;
-        if (options.max_age_s > 0.0 && std::isfinite(stamp))
+        if (std::isfinite(stamp))
             for (auto it = stamps.rbegin(); it != stamps.rend(); ++it)
                 if (std::isfinite(it->second) && it->second < stamp - options.max_age_s)
                 {
@@ -151,6 +152,7 @@ namespace trav::bev
         // Keep the newest sweeps whose voxels leave room for this sweep's points and the next one's (so that
         // this does not happen on every sweep); age 0 = this sweep, which has no voxels yet.
         const std::size_t room = std::min(limit, 2 * new_points);
+        voxels_by_age.assign(static_cast<std::size_t>(sweep - std::min(sweep, live.keep_from)) + 1, 0);
         store.countByAge(live, sweep, voxels_by_age);
         std::size_t kept = 0;
         std::uint32_t age = 0;

@@ -12,6 +12,7 @@ add_library(trav_sim
   Placement.cpp
   Raycast.cpp
   World.cpp
+  TimeOfDay.cpp
   RigidCheck.cpp
   Lidar.cpp
   Camera.cpp

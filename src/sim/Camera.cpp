@@ -51,12 +51,30 @@ namespace trav::sim
                    lighting.sun_colour * static_cast<float>(3.0 * glint * strength);
         }
 
-        Colour surfaceRadiance(const Lighting &lighting, const RayHit &hit, const Eigen::Vector3d &direction)
+        /// Irradiance of the headlights (a lamp at the camera along `axis`, unit) on a surface hit along the unit
+        /// `direction` from the camera: 1 / d^2, Lambert, and a beam that fades out over its outer half angle.
+        Colour headlightIrradiance(const Lighting &lighting, const RayHit &hit, const Eigen::Vector3d &direction,
+                                   const Eigen::Vector3d &axis)
+        {
+            if (lighting.headlight_colour.isZero())
+                return Colour::Zero();
+            const double cos_edge = std::cos(lighting.headlight_half_angle_deg * kDegree);
+            const double cos_core = std::cos(0.5 * lighting.headlight_half_angle_deg * kDegree);
+            const double t = std::clamp((direction.dot(axis) - cos_edge) / (cos_core - cos_edge), 0.0, 1.0);
+            const double beam = t * t * (3.0 - 2.0 * t);
+            const double incidence = std::max(0.0, -direction.dot(hit.normal));
+            const double distance2 = std::max(0.25, hit.distance * hit.distance);
+            return lighting.headlight_colour * static_cast<float>(beam * incidence / distance2);
+        }
+
+        Colour surfaceRadiance(const Lighting &lighting, const RayHit &hit, const Eigen::Vector3d &direction,
+                               const Eigen::Vector3d &camera_axis)
         {
             const double diffuse = std::max(0.0, hit.normal.dot(lighting.sun_direction));
             const double sky_view = 0.65 + 0.35 * std::max(0.0, hit.normal.z());
             const Colour irradiance = lighting.ambient_colour * static_cast<float>(sky_view) +
-                                      lighting.sun_colour * static_cast<float>(diffuse);
+                                      lighting.sun_colour * static_cast<float>(diffuse) +
+                                      headlightIrradiance(lighting, hit, direction, camera_axis);
             Colour radiance = hit.colour.cwiseProduct(irradiance);
             if (hit.surface == SurfaceClass::Water || hit.surface == SurfaceClass::Ice ||
                 hit.surface == SurfaceClass::DeepMud)
@@ -77,6 +95,7 @@ namespace trav::sim
             const Eigen::Matrix3d R = T_world_camera.linear();
             const Eigen::Vector3d origin = T_world_camera.translation();
             const Lighting &lighting = world.lighting();
+            const Eigen::Vector3d camera_axis = R.col(2);
             RaycastOptions ray;
             for (int j = 0; j < rows; ++j)
             {
@@ -89,8 +108,8 @@ namespace trav::sim
                         (R * Eigen::Vector3d((u - cx) / options.fx, (v - cy) / options.fy, 1.0)).normalized();
                     ray.seed = detail::hash3(seed, i, j);
                     const auto hit = world.raycast(origin, direction, kCameraMaxRange, ray);
-                    const Colour c =
-                        hit ? surfaceRadiance(lighting, *hit, direction) : skyRadiance(lighting, direction);
+                    const Colour c = hit ? surfaceRadiance(lighting, *hit, direction, camera_axis)
+                                         : skyRadiance(lighting, direction);
                     row[i] = cv::Vec3f(c.z(), c.y(), c.x());  // BGR
                 }
             }
@@ -186,6 +205,6 @@ namespace trav::sim
         if (cols != options.width || rows != options.height)
             cv::resize(radiance, radiance, cv::Size(options.width, options.height), 0.0, 0.0, cv::INTER_LINEAR);
         return develop(radiance, world.lighting().exposure * options.exposure, options.white_balance,
-                       options.noise_sigma, seed);
+                       options.noise_sigma * world.lighting().noise_gain, seed);
     }
 }  // namespace trav::sim

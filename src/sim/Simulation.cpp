@@ -132,9 +132,17 @@ namespace trav::sim
             return "vehicle." + problem;
         if (std::string problem = drift.validate(); odometry_drift && !problem.empty())
             return "drift." + problem;
+        if (time_of_day != TimeOfDay::Day && time_of_day != TimeOfDay::Dusk && time_of_day != TimeOfDay::Night)
+            return "time_of_day: unknown value " + std::to_string(static_cast<int>(time_of_day));
         if (!name.empty())
             return detail::nameProblem("name", name);
         return "";
+    }
+
+    World simulatedWorld(const SimulationOptions &options)
+    {
+        const World world = makeWorld(options.scenario, options.seed);
+        return world.withLighting(lightingAt(world.lighting(), options.time_of_day));
     }
 
     void simulateDrive(const SimulationOptions &options, const std::string &out_folder,
@@ -142,7 +150,7 @@ namespace trav::sim
     {
         throwIfInvalid(options, "SimulationOptions");
         requireEmptyOrAbsent(out_folder);
-        const World world = makeWorld(options.scenario, options.seed);
+        const World world = simulatedWorld(options);
         const std::vector<std::int64_t> stamps = frameStamps(options);
         const std::vector<VehicleState> truth =
             driveRoute(world, options.vehicle, seconds(stamps.back()), options.seed, options.pose_rate_hz);

@@ -81,7 +81,7 @@ namespace trav::sim
     }
 
     World::World(std::shared_ptr<const detail::WorldData> data)
-      : data_(std::move(data))
+      : data_(std::move(data)), lighting_(data_->lighting)
     {
     }
 
@@ -103,7 +103,13 @@ namespace trav::sim
     }
     const Lighting &World::lighting() const
     {
-        return data_->lighting;
+        return lighting_;
+    }
+    World World::withLighting(const Lighting &lighting) const
+    {
+        World world = *this;
+        world.lighting_ = lighting;
+        return world;
     }
     const std::vector<WorldObject> &World::objects() const
     {

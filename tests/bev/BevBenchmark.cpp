@@ -2,8 +2,8 @@
 // frame of shared/data when present (TRAV_SHARED_DATA_DIR), else a synthetic sweep and image of the same
 // sizes. Run on one core:  taskset -c 0 ./trav_bev_benchmark
 // The "Moving" cases replay that one sweep at poses 0.2 m apart (2 m/s at 10 Hz) with a slow yaw, after a
-// warm-up of max_age_sweeps sweeps: a stress case (every sweep shows the fuser a new world, so the fused
-// cloud holds max_age_sweeps full sweeps); "Static" replays it at one pose (the fused cloud stays one sweep).
+// warm-up of kWarmUpSweeps sweeps: a stress case (every sweep shows the fuser a new world, so the fused
+// cloud holds kWarmUpSweeps full sweeps and more); "Static" replays it at one pose (the fused cloud stays one sweep).
 #include "trav/bev/BevPipeline.h"
 #include "trav/drive/Drive.h"
 
@@ -22,6 +22,7 @@ namespace
 
     constexpr int kRings = 64;
     constexpr int kColumns = 2048;
+    constexpr int kWarmUpSweeps = 20;  ///< sweeps fused before a "Moving" case is timed
 
     /// The sweep, the camera and its image the benchmarks use.
     struct Scene
@@ -157,7 +158,7 @@ namespace
         const bev::BevOptions options;
         bev::SweepFuser fuser(options);
         const std::vector<bev::PointColour> colours(scene().sweep.size());
-        int i = warmUp(fuser, colours, options.max_age_sweeps);
+        int i = warmUp(fuser, colours, kWarmUpSweeps);
         bev::ColouredCloud fused;
         for (auto _ : state)
         {
@@ -173,7 +174,7 @@ namespace
     {
         const bev::BevOptions options;
         bev::SweepFuser fuser(options);
-        const int next = warmUp(fuser, std::vector<bev::PointColour>(scene().sweep.size()), options.max_age_sweeps);
+        const int next = warmUp(fuser, std::vector<bev::PointColour>(scene().sweep.size()), kWarmUpSweeps);
         const bev::ColouredCloud fused = fuser.inVehicleFrame(movingPose(next - 1));
         bev::BevRasteriser rasteriser(options);
         for (auto _ : state)
@@ -192,7 +193,7 @@ namespace
         bev::BevPipeline pipeline(scene().T_vehicle_lidar, {scene().camera}, options);
         const std::map<std::string, cv::Mat> images = {{scene().camera.name, scene().image}};
         int i = 0;
-        for (; i < options.max_age_sweeps; ++i)
+        for (; i < kWarmUpSweeps; ++i)
             pipeline.process(scene().sweep, images, movingPose(i));
         bev::BevTimings sum;
         for (auto _ : state)

@@ -97,7 +97,7 @@ namespace trav::bev
                   std::string::npos);
         EXPECT_NE(problem([](BevOptions &o) { o.voxel_size = 0.0; }).find("voxel_size"), std::string::npos);
         EXPECT_NE(problem([](BevOptions &o) { o.crop_radius = 20.0; }).find("half diagonal"), std::string::npos);
-        EXPECT_NE(problem([](BevOptions &o) { o.max_age_sweeps = 0; }).find("max_age_sweeps"), std::string::npos);
+        EXPECT_NE(problem([](BevOptions &o) { o.max_age_sweeps = -1; }).find("max_age_sweeps"), std::string::npos);
         EXPECT_NE(problem([](BevOptions &o) { o.max_age_s = -1.0; }).find("max_age_s"), std::string::npos);
         EXPECT_NE(problem([](BevOptions &o) { o.max_voxels = 0; }).find("max_voxels"), std::string::npos);
         EXPECT_NE(problem([](BevOptions &o) { o.ground_window = 0.0; }).find("ground_window"), std::string::npos);

@@ -235,14 +235,37 @@ namespace trav::bev
         EXPECT_NEAR(near.xyz[0].x(), 0.05f, 1e-4f);
     }
 
-    TEST(SweepFuser, MemoryStaysBoundedOver500Sweeps)
+    TEST(SweepFuser, ByDefaultTheTerrainSeenAroundTheVehicleStaysHoweverLongAgo)
+    {
+        // Eq. 2-3 accumulate every sweep: a patch seen once, 10 Hz sweeps later, is still in the fused cloud
+        // while the vehicle is within crop_radius of it, and leaves when the vehicle drives away.
+        SweepFuser fuser;
+        fuser.add(cloudOf({{5.05f, 0.05f, 0.05f}}), pose(0.0, 0.0, 0.0), 0.0);
+        const auto seeOdomPoint = [&](int k) {  // (20.05, 3.05) in the odom frame, from the vehicle at (0.1 k, 0)
+            fuser.add(cloudOf({{static_cast<float>(20.05 - 0.1 * k), 3.05f, 0.05f}}), pose(0.1 * k, 0.0, 0.0), 0.1 * k);
+        };
+        for (int k = 1; k <= 400; ++k)  // 40 s, creeping 0.1 m a sweep to (40, 0)
+            seeOdomPoint(k);
+        EXPECT_EQ(fuser.size(), 2u);  // the first patch, seen 40 s ago, is 35 m behind: within 45 m
+        for (int k = 401; k <= 600; ++k)
+            seeOdomPoint(k);
+        const auto kept = sorted(fuser.inOdomFrame());
+        ASSERT_EQ(kept.size(), 1u);  // (5, 0) is 55 m behind: gone
+        EXPECT_NEAR(kept.front().first.x(), 20.05f, 1e-3f);
+    }
+
+    class SweepFuserMemory : public ::testing::TestWithParam<int>
+    {
+    };
+
+    TEST_P(SweepFuserMemory, StaysBoundedOver500Sweeps)
     {
         // 500 sweeps of 3000 new points each, the vehicle driving 0.5 m per sweep with a slow turn. The
         // store never holds more than max_voxels, the newest sweep is always complete, memory stays below
-        // the bound the options give.
+        // the bound the options give; with an age limit (50 sweeps) or without one (0, the default).
         BevOptions options;
         options.max_voxels = 20000;
-        options.max_age_sweeps = 50;
+        options.max_age_sweeps = GetParam();
         SweepFuser fuser(options);
         std::mt19937 random(5);
         std::uniform_real_distribution<float> around(-30.0f, 30.0f);
@@ -270,6 +293,7 @@ namespace trav::bev
         EXPECT_EQ(fuser.size(), 0u);
         EXPECT_EQ(fuser.sweepCount(), 0u);
     }
+    INSTANTIATE_TEST_SUITE_P(AgeLimit, SweepFuserMemory, ::testing::Values(50, 0));
 
     TEST(SweepFuser, ASweepLargerThanTheBoundKeepsItsFirstVoxels)
     {

@@ -264,6 +264,7 @@ namespace trav
         } cases[] = {
             {"simulate --scenario moon --out " + fresh, "moon"},
             {"simulate --frames 0 --out " + fresh, "frames"},
+            {"simulate --time-of-day noon --out " + fresh, "'noon'"},
             {"bev --drive " + (dir / "missing").string() + " --out " + fresh, "missing"},
             {"bev --drive " + drive + " --out " + fresh + " --camera rear", "rear"},
         };

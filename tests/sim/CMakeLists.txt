@@ -7,4 +7,4 @@ trav_add_test(trav_sim_tests
     VehicleTest.cpp
     NotEasyTest.cpp
     SimulationTest.cpp
-  LIBS trav::sim trav::io)
+  LIBS trav::sim trav::io opencv_imgproc)

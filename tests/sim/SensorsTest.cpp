@@ -2,6 +2,8 @@
 
 #include "trav/sim/Sensors.h"
 
+#include <opencv2/imgproc.hpp>
+
 #include <algorithm>
 #include <cmath>
 
@@ -239,5 +241,48 @@ namespace trav::sim::test
         EXPECT_THROW(camera.setHorizontalFieldOfView(180.0), InputError);
         EXPECT_THROW(camera.setHorizontalFieldOfView(0.0), InputError);
         EXPECT_THROW(camera.setHorizontalFieldOfView(std::nan("")), InputError);
+    }
+    // At night the sky and what lies outside the headlights' beam are near black; the track ahead, inside the beam,
+    // is lit. Dusk is darker than day. The names round-trip and a wrong one is named.
+    TEST(Camera, AtNightOnlyTheHeadlightsLightTheTrack)
+    {
+        CameraOptions camera;
+        camera.width = 64;
+        camera.height = 40;
+        camera.fx = camera.fy = 40.0;  // 77 deg wide: the bottom corners lie outside the 35 deg beam
+        camera.render_scale = 1.0;
+        camera.noise_sigma = 0.0;
+        const World day = flatWorld();
+        const Eigen::Isometry3d T_world_camera = camera.T_vehicle_camera;
+        const auto meanGrey = [](const cv::Mat &image, int row0, int row1, int col0, int col1) {
+            cv::Mat grey;
+            cv::cvtColor(image(cv::Range(row0, row1), cv::Range(col0, col1)), grey, cv::COLOR_BGR2GRAY);
+            return cv::mean(grey)[0];
+        };
+        const cv::Mat day_image = renderCamera(day, T_world_camera, camera, 7);
+        const cv::Mat dusk_image =
+            renderCamera(day.withLighting(lightingAt(day.lighting(), TimeOfDay::Dusk)), T_world_camera, camera, 7);
+        const cv::Mat night_image =
+            renderCamera(day.withLighting(lightingAt(day.lighting(), TimeOfDay::Night)), T_world_camera, camera, 7);
+        EXPECT_LT(meanGrey(dusk_image, 25, 40, 0, 64), 0.8 * meanGrey(day_image, 25, 40, 0, 64));  // the ground
+        const double sky = meanGrey(night_image, 0, 10, 0, 64);
+        const double track = meanGrey(night_image, 30, 40, 24, 40);
+        const double beside = meanGrey(night_image, 36, 40, 0, 4);
+        EXPECT_LT(sky, 20.0);
+        EXPECT_GT(track, 40.0);
+        EXPECT_GT(track, 3.0 * beside) << "beside the beam " << beside;
+        EXPECT_EQ(day.lighting().headlight_colour, Eigen::Vector3f::Zero());  // the world itself is unchanged
+
+        for (const TimeOfDay time : {TimeOfDay::Day, TimeOfDay::Dusk, TimeOfDay::Night})
+            EXPECT_EQ(parseTimeOfDay(toString(time)), time);
+        try
+        {
+            parseTimeOfDay("noon");
+            FAIL() << "noon was accepted";
+        }
+        catch (const InputError &error)
+        {
+            EXPECT_NE(std::string(error.what()).find("'noon'"), std::string::npos) << error.what();
+        }
     }
 }  // namespace trav::sim::test

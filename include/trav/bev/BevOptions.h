@@ -47,12 +47,14 @@ namespace trav::bev
         /// \brief Points and voxels farther than this from the vehicle, horizontally, are dropped [m]; at
         /// least the BEV's half diagonal.
         double crop_radius = 45.0;
-        /// \brief A voxel not observed in the last `max_age_sweeps` sweeps is dropped (>= 1; 1 keeps only
-        /// the newest sweep).
-        int max_age_sweeps = 20;
+        /// \brief A voxel not observed in the last `max_age_sweeps` sweeps is dropped (>= 0; 0 = no limit,
+        /// 1 keeps only the newest sweep). By default the fused cloud keeps all the terrain seen around the
+        /// vehicle (the paper's eq. 2-3 accumulate every sweep), bounded by crop_radius and max_voxels: a
+        /// limit here or in max_age_s is for scenes that move (a voxel is never cleared by a ray through it).
+        int max_age_sweeps = 0;
         /// \brief A voxel last observed more than this before the newest sweep's stamp is dropped [s];
         /// 0 = no limit. Applies to sweeps added with a stamp.
-        double max_age_s = 5.0;
+        double max_age_s = 0.0;
         /// \brief The most voxels the fused cloud holds (> 0): the oldest are dropped first; a single sweep
         /// with more new voxels than this keeps only the first ones.
         std::size_t max_voxels = 1000000;

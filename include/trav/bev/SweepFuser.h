@@ -34,9 +34,10 @@ namespace trav::bev
     /// index; a sweep's points are sorted by tile before they go in, so that the work goes tile by tile
     /// (cache-friendly), and the output is grouped by tile.
     ///
-    /// Bounded memory. A voxel is live while it was observed in the last max_age_sweeps sweeps (and, for
-    /// sweeps with stamps, within max_age_s of the newest one), and lies within crop_radius of the vehicle
-    /// (horizontally, at the last add()); only live voxels are output, and an expired voxel observed again
+    /// Bounded by distance and memory. A voxel is live while it lies within crop_radius of the vehicle
+    /// (horizontally, at the last add()) and, where those limits are set (by default they are not), was
+    /// observed in the last max_age_sweeps sweeps and, for sweeps with stamps, within max_age_s of the newest
+    /// one: so the terrain seen around the vehicle stays in the fused cloud however slowly it drives. Only live voxels are output, and an expired voxel observed again
     /// starts afresh. Expired voxels are removed lazily (a tile with no live voxel or out of range at once,
     /// the others within 8 sweeps), and at most max_voxels are stored, live or not: when a sweep's points
     /// might not fit, the expired ones are removed, then the oldest sweeps' voxels, until they do (a sweep

@@ -19,7 +19,7 @@ namespace trav::sim
     /// elevation, columns evenly spaced in azimuth (column 0 looks along +x, columns turn counter-clockwise).
     struct LidarOptions
     {
-        int beams = 32;                     ///< rings, 1..128
+        int beams = 64;                     ///< rings, 1..128 (the method paper's vehicle has 128)
         int columns = 1024;                 ///< azimuth steps per turn, 16..4096
         double min_elevation_deg = -25.0;   ///< lowest beam [deg]
         double max_elevation_deg = 15.0;    ///< highest beam [deg], > min_elevation_deg

@@ -28,6 +28,7 @@ namespace trav::sim
         LidarOptions lidar;
         CameraOptions camera;
         VehicleOptions vehicle;
+        TimeOfDay time_of_day = TimeOfDay::Day;  ///< the light the camera sees (sim::lightingAt())
         bool odometry_drift = false;  ///< poses.csv drifts from the truth (rendering and gt use the truth)
         OdometryDriftOptions drift;
         std::string name;  ///< drive.yaml's name; empty: "sim-<scenario>-<seed>"
@@ -41,6 +42,9 @@ namespace trav::sim
     /// camera (cameraModel()), gt and world_gt. A live consumer of simulated sensors (`trav drive`) builds its
     /// online::TraversabilityCostLayer on it.
     drive::DriveSpec simulatedRig(const SimulationOptions &options);
+
+    /// \brief The world the options simulate: makeWorld(scenario, seed) at time_of_day.
+    World simulatedWorld(const SimulationOptions &options);
 
     /// \brief Called after each frame with the frames done and the total.
     using SimulationProgress = std::function<void(int done, int total)>;

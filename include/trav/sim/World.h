@@ -88,7 +88,29 @@ namespace trav::sim
         Eigen::Vector3f sky_horizon = Eigen::Vector3f(0.75f, 0.82f, 0.92f);           ///< linear RGB
         double haze_distance = 300.0;  ///< distance at which haze reaches 63 % [m]
         double exposure = 1.0;         ///< the scenario's exposure (multiplies radiance)
+        /// \brief The vehicle's headlights, modelled as one lamp at the camera shining along its optical
+        /// axis: linear RGB irradiance on a surface facing it 1 m away on the axis (falls off as 1 / d^2);
+        /// zero: off.
+        Eigen::Vector3f headlight_colour = Eigen::Vector3f::Zero();
+        double headlight_half_angle_deg = 35.0;  ///< the beam's half angle [deg]: irradiance 0 beyond it
+        /// \brief Multiplies the camera's sensor noise: a dark scene is shot at a high gain (>= 1).
+        double noise_gain = 1.0;
     };
+
+    /// \brief When a drive takes place: the camera sees the same world under another light.
+    enum class TimeOfDay
+    {
+        Day,   ///< the scenario's own lighting
+        Dusk,  ///< the sun 3 deg above the horizon, orange and dim; a brighter exposure, more noise
+        Night  ///< moonlight and the vehicle's headlights only; a high gain, much more noise
+    };
+
+    /// \brief "day", "dusk", "night".
+    const char *toString(TimeOfDay time);
+    /// \brief The time spelled `text` (as toString() writes it). \throws InputError naming the text otherwise.
+    TimeOfDay parseTimeOfDay(const std::string &text);
+    /// \brief The lighting of a scenario whose daylight is `day`, at `time` (the sun keeps its azimuth).
+    Lighting lightingAt(const Lighting &day, TimeOfDay time);
 
     /// \brief The shapes of objects.
     enum class ObjectShape : std::uint8_t
@@ -141,6 +163,8 @@ namespace trav::sim
         unsigned seed() const;
         const Route &route() const;
         const Lighting &lighting() const;
+        /// \brief The same world (sharing its data) under another light.
+        World withLighting(const Lighting &lighting) const;
         /// \brief Every object of the world.
         const std::vector<WorldObject> &objects() const;
 
@@ -175,6 +199,7 @@ namespace trav::sim
 
     private:
         std::shared_ptr<const detail::WorldData> data_;
+        Lighting lighting_;  ///< the data's, unless withLighting() changed it
     };
 
     /// \brief Generates the world of `scenario` for `seed` (~240 m x 240 m, a closed route of ~400 m).
