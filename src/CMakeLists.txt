@@ -18,6 +18,7 @@ add_library(trav_io
   io/MovingAiIO.cpp
   io/CostmapExport.cpp
   io/AtomicFile.cpp
+  io/StagedFolder.cpp
   io/ImageFiles.cpp
   io/YamlFields.cpp
 )

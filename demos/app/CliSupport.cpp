@@ -6,6 +6,7 @@
 #include <unistd.h>
 
 #include <cmath>
+#include <csignal>
 #include <filesystem>
 #include <sstream>
 
@@ -93,8 +94,40 @@ namespace trav::app
         finish();
     }
 
+    namespace
+    {
+        /// The signal that asked the process to stop, 0 while none did (see installInterruptHandlers()).
+        volatile std::sig_atomic_t interrupt_signal = 0;
+
+        extern "C" void recordInterrupt(int signal_number)
+        {
+            interrupt_signal = signal_number;
+            std::signal(signal_number, SIG_DFL);  // a second one ends the process
+        }
+    }  // namespace
+
+    Interrupted::Interrupted(int signal_number_)
+      : std::runtime_error(std::string("interrupted by ") + (signal_number_ == SIGTERM ? "SIGTERM" : "SIGINT") +
+                           ": the partial output was removed"),
+        signal_number(signal_number_)
+    {
+    }
+
+    void installInterruptHandlers()
+    {
+        std::signal(SIGINT, recordInterrupt);
+        std::signal(SIGTERM, recordInterrupt);
+    }
+
+    void throwIfInterrupted()
+    {
+        if (interrupt_signal != 0)
+            throw Interrupted(interrupt_signal);
+    }
+
     void ProgressBar::advance(std::size_t steps, const std::string &note)
     {
+        throwIfInterrupted();
         done_ += steps;
         note_ = note;
         const auto now = std::chrono::steady_clock::now();

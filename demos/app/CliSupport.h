@@ -6,6 +6,7 @@
 
 #include <chrono>
 #include <cstdio>
+#include <stdexcept>
 #include <string>
 #include <vector>
 
@@ -16,8 +17,24 @@ namespace trav::app
     {
         kExitSuccess = 0,
         kExitNoSolution = 1,  ///< the command ran but did not reach its goal (e.g. no path found)
-        kExitBadInput = 2     ///< bad input: a missing / malformed file, a bad value; nothing written
+        kExitBadInput = 2,    ///< bad input: a missing / malformed file, a bad value; nothing written
+        kExitInterrupted = 130  ///< SIGINT / SIGTERM: the partial output was removed (128 + SIGINT, as shells do)
     };
+
+    /// \brief Thrown where a command notices SIGINT / SIGTERM (ProgressBar::advance(), throwIfInterrupted()): its
+    /// destructors remove the partial output, main() exits with kExitInterrupted.
+    struct Interrupted : std::runtime_error
+    {
+        explicit Interrupted(int signal_number);
+        int signal_number;
+    };
+
+    /// \brief Makes SIGINT and SIGTERM set a flag that throwIfInterrupted() turns into Interrupted (a second signal
+    /// ends the process at once). The flag is the process's only global mutable state: a signal handler can do
+    /// nothing else safely.
+    void installInterruptHandlers();
+    /// \brief \throws Interrupted when a SIGINT or SIGTERM arrived since installInterruptHandlers().
+    void throwIfInterrupted();
 
     /// \brief Parses "a,b,c" into exactly `count` finite numbers. \throws InputError naming `what`.
     std::vector<double> parseNumberList(const std::string &text, std::size_t count, const std::string &what);
@@ -45,7 +62,8 @@ namespace trav::app
         ProgressBar(const ProgressBar &) = delete;
         ProgressBar &operator=(const ProgressBar &) = delete;
 
-        /// \brief Advances by `steps`, with an optional note shown after the bar.
+        /// \brief Advances by `steps`, with an optional note shown after the bar. \throws Interrupted after a SIGINT
+        /// or SIGTERM (throwIfInterrupted()): long work stops at its next step.
         void advance(std::size_t steps = 1, const std::string &note = {});
         void finish();
 

@@ -12,6 +12,7 @@
 #include "trav/eval/DriveEvaluation.h"
 #include "trav/eval/EvaluationReport.h"
 #include "trav/io/AtomicFile.h"
+#include "trav/io/StagedFolder.h"
 #include "trav/learning/Trainer.h"
 #include "trav/learning/TrainingConfig.h"
 #include "trav/online/TrainingPrototypes.h"
@@ -97,8 +98,9 @@ namespace trav::app
         class Reproduction
         {
         public:
-            Reproduction(const ReproductionOptions &options, const ReproductionProgress &progress)
-                : options_(options), progress_(progress), root_(options.out), scale_(scaleOf(options.quick))
+            /// \param root where the files go (a staging folder); options.out is the name the report shows.
+            Reproduction(const ReproductionOptions &options, const ReproductionProgress &progress, fs::path root)
+                : options_(options), progress_(progress), root_(std::move(root)), scale_(scaleOf(options.quick))
             {
             }
 
@@ -421,7 +423,7 @@ namespace trav::app
             char date[32];
             std::strftime(date, sizeof date, "%Y-%m-%d %H:%M UTC", std::gmtime(&now));
             md << "# trav reproduction" << (options_.quick ? " (--quick)" : "") << "\n\n"
-               << "Written by `trav reproduce" << (options_.quick ? " --quick" : "") << " --out " << root_.string()
+               << "Written by `trav reproduce" << (options_.quick ? " --quick" : "") << " --out " << options_.out
                << "` on " << date << " in " << number(seconds / 60.0) << " min. The method paper's section IV on the\n"
                << "project's simulated drives: training worlds seed " << options_.train_seed << ", test worlds seed "
                << options_.test_seed << " (never trained or tuned on); " << scale_.train_frames << " training and "
@@ -507,8 +509,14 @@ namespace trav::app
     ReproductionSummary runReproduction(const ReproductionOptions &options, const ReproductionProgress &progress)
     {
         throwIfInvalid(options, "trav reproduce");
-        requireEmptyOrAbsent(options.out);
-        createDirectories(options.out);
-        return Reproduction(options, progress).run();
+        io::StagedFolder out(options.out);
+        const ReproductionProgress checked = [&](int step, int steps, const std::string &what) {
+            throwIfInterrupted();  // each step is long: stop between them
+            if (progress)
+                progress(step, steps, what);
+        };
+        ReproductionSummary summary = Reproduction(options, checked, out.path()).run();
+        out.commit();
+        return summary;
     }
 }  // namespace trav::app

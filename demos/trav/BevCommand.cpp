@@ -4,6 +4,8 @@
 #include "../app/DatasetPreview.h"
 #include "Commands.h"
 
+#include "trav/io/StagedFolder.h"
+
 #include "trav/core/Error.h"
 #include "trav/dataset/BevDataset.h"
 
@@ -50,21 +52,24 @@ namespace trav::app
             const drive::Drive drive = drive::Drive::open(cli.drive);
             if (!cli.camera.empty() && !drive.spec().camera(cli.camera))
                 throw InputError("--camera: the drive has no camera '" + cli.camera + "'");
+            if (cli.overwrite)
+                dataset::requireOnlyDatasetEntries(cli.out);
+            io::StagedFolder out(cli.out, cli.overwrite);
             dataset::DatasetOptions options;
-            options.overwrite = cli.overwrite;
             DatasetPreview preview(drive.frames().size(), cli.preview_frames);
             const dataset::FrameObserver draw = preview.observer(cli.camera);
             ProgressBar progress("bev + labels", drive.frames().size());
             const dataset::DatasetSummary summary = dataset::buildDataset(
-                drive, cli.out, options,
+                drive, out.path(), options,
                 [&](std::size_t index, std::size_t count, const dataset::FrameProducts &products) {
                     draw(index, count, products);
                     progress.advance(1, products.frame.stem);
                 });
             progress.finish();
-            const std::string preview_path = (std::filesystem::path(cli.out) / "preview.png").string();
+            const std::string preview_path = (std::filesystem::path(out.path()) / "preview.png").string();
             if (!summary.frames.empty())
                 preview.save(preview_path);
+            out.commit();
             std::cout << "trav bev: " << summary.frames.size() << " frames -> " << cli.out
                       << " (bev_rgb/, bev_geom/, labels/, index.csv, dataset.json, preview.png)\n";
             double coverage = 0.0;

@@ -4,6 +4,8 @@
 #include "../app/ClosedLoopDrive.h"
 #include "Commands.h"
 
+#include "trav/io/StagedFolder.h"
+
 #include "trav/core/Error.h"
 
 #include <cstdio>
@@ -40,6 +42,9 @@ namespace trav::app
                 const std::vector<double> goal = parseNumberList(cli.goal, 2, "--goal");
                 cli.options.goal = Eigen::Vector2d(goal[0], goal[1]);
             }
+            io::StagedFolder out(cli.options.out);
+            const std::string target = cli.options.out;
+            cli.options.out = out.path();
             std::unique_ptr<ProgressBar> bar;
             const ClosedLoopSummary summary = runClosedLoopDrive(cli.options, [&](const ClosedLoopProgress &p) {
                 if (!bar)
@@ -51,6 +56,7 @@ namespace trav::app
             });
             if (bar)
                 bar->finish();
+            out.commit();
             std::printf("trav drive: %s (%s) after %.1f s: %.1f m driven at %.2f m/s (%.1f km/h), %.1f m from the goal\n",
                         summary.reached_goal ? "reached the goal" : "did not reach the goal", summary.stop_reason.c_str(),
                         summary.duration_s, summary.distance_driven_m, summary.average_speed_mps,
@@ -64,7 +70,7 @@ namespace trav::app
                         summary.frames_per_wall_second, summary.plans_solved, summary.plans_tried);
             for (const StageTiming &timing : summary.timings)
                 std::printf("  %-15s p50 %7.1f ms   p95 %7.1f ms\n", timing.stage.c_str(), timing.p50_ms, timing.p95_ms);
-            std::printf("  outputs in %s (drive.json, route.csv, route.png)\n", cli.options.out.c_str());
+            std::printf("  outputs in %s (drive.json, route.csv, route.png)\n", target.c_str());
             return summary.reached_goal ? kExitSuccess : kExitNoSolution;
         }
     }  // namespace
@@ -119,7 +125,7 @@ namespace trav::app
                           "adaptive: start from an empty prototype queue instead of the model's prototypes.json");
         command->add_option("--calibration", o.calibration, "apply this calibration of T (calibration.json)");
         command->add_option("--similarity-mapping", o.similarity_mapping,
-                            "similarity -> T: linear (default, the clamped cosine), model (the logistic mapping trav train fitted on the training labels) or a similarity_mapping.json");
+                            "similarity -> T: linear (default, (cosine + 1) / 2), model (the logistic mapping trav train fitted on the training labels) or a similarity_mapping.json");
         command->add_option("--device", o.device, "cpu, cuda or cuda:N")->capture_default_str();
         command->add_option("--threads", o.threads, "LibTorch CPU threads (0: its default)")->capture_default_str();
         command->callback([cli, &run] { run = [cli] { return runDrive(*cli); }; });

@@ -4,6 +4,8 @@
 #include "../app/OfflinePrediction.h"
 #include "Commands.h"
 
+#include "trav/io/StagedFolder.h"
+
 #include <cstdio>
 #include <memory>
 
@@ -22,14 +24,17 @@ namespace trav::app
         command->add_option("--out", options->out, "output folder: traversability/<stem>.png, run.json")->required();
         command->add_option("--method", options->method, "method name in run.json (default: the model's)");
         command->add_option("--similarity-mapping", options->similarity_mapping,
-                            "similarity -> T: linear (default, the clamped cosine), model (the logistic mapping trav "
+                            "similarity -> T: linear (default, (cosine + 1) / 2), model (the logistic mapping trav "
                             "train fitted on the training labels) or a similarity_mapping.json");
         command->add_option("--device", options->device, "cpu, cuda or cuda:N")->capture_default_str();
         command->add_option("--threads", options->threads, "LibTorch CPU threads (0: its default)")->capture_default_str();
         command->callback([options, &run] {
             run = [options] {
+                io::StagedFolder out(options->out);
+                OfflinePredictionOptions staged = *options;
+                staged.out = out.path();
                 std::unique_ptr<ProgressBar> bar;
-                const OfflinePredictionSummary summary = predictOffline(*options, [&](std::size_t done, std::size_t total) {
+                const OfflinePredictionSummary summary = predictOffline(staged, [&](std::size_t done, std::size_t total) {
                     if (!bar)
                         bar = std::make_unique<ProgressBar>("predict", total);
                     bar->advance(1);
@@ -37,6 +42,7 @@ namespace trav::app
                 });
                 if (bar)
                     bar->finish();
+                out.commit();
                 std::printf("trav predict: %zu frames (%s), %.1f ms per frame; outputs in %s\n", summary.frames,
                             summary.method.c_str(), summary.ms_per_frame, options->out.c_str());
                 return kExitSuccess;

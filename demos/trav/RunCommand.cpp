@@ -5,6 +5,7 @@
 #include "Commands.h"
 
 #include "trav/core/Error.h"
+#include "trav/io/StagedFolder.h"
 
 #include <cstdio>
 #include <iostream>
@@ -29,6 +30,9 @@ namespace trav::app
                 const std::vector<double> goal = parseNumberList(cli.plan, 2, "--plan");
                 cli.options.goal = Eigen::Vector2d(goal[0], goal[1]);
             }
+            io::StagedFolder out(cli.options.out);
+            const std::string target = cli.options.out;
+            cli.options.out = out.path();
             std::unique_ptr<ProgressBar> bar;
             const LiveRunSummary summary =
                 runLiveDrive(cli.options, [&](std::size_t done, std::size_t total, const online::CostLayerFrame &frame) {
@@ -40,6 +44,7 @@ namespace trav::app
                 });
             if (bar)
                 bar->finish();
+            out.commit();
             std::printf("trav run: %zu frames, %zu maps published, %.1f frames/s\n", summary.frames, summary.published,
                         summary.frames_per_second);
             for (const StageTiming &timing : summary.timings)
@@ -53,7 +58,7 @@ namespace trav::app
                 coverage += c / static_cast<double>(summary.coverage.size());
             std::printf("  BEV coverage: %.3f of the cells observed (mean over the frames)\n", coverage);
             std::printf("  prototypes at the end: %zu; outputs in %s\n",
-                        summary.prototypes.empty() ? 0 : summary.prototypes.back(), cli.options.out.c_str());
+                        summary.prototypes.empty() ? 0 : summary.prototypes.back(), target.c_str());
             return kExitSuccess;
         }
     }  // namespace
@@ -84,7 +89,7 @@ namespace trav::app
         command->add_option("--calibration", cli->options.calibration,
                             "apply this calibration of T (trav calibrate's calibration.json)");
         command->add_option("--similarity-mapping", cli->options.similarity_mapping,
-                            "similarity -> T: linear (default, the clamped cosine), model (the logistic mapping trav train fitted on the training labels) or a similarity_mapping.json");
+                            "similarity -> T: linear (default, (cosine + 1) / 2), model (the logistic mapping trav train fitted on the training labels) or a similarity_mapping.json");
         command->add_option("--device", cli->options.device, "cpu, cuda or cuda:N")->capture_default_str();
         command->add_option("--threads", cli->options.threads, "LibTorch CPU threads (0: its default)")
             ->capture_default_str();

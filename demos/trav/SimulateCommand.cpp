@@ -3,6 +3,7 @@
 #include "Commands.h"
 
 #include "trav/core/Error.h"
+#include "trav/io/StagedFolder.h"
 #include "trav/sim/Simulation.h"
 
 #include <Eigen/Core>
@@ -71,9 +72,11 @@ namespace trav::app
                 options.camera.white_balance = Eigen::Vector3d(gains[0], gains[1], gains[2]);
             }
             throwIfInvalid(options, "trav simulate");
+            io::StagedFolder out(cli.out);
             ProgressBar progress("simulate " + cli.scenario, static_cast<std::size_t>(cli.frames));
-            sim::simulateDrive(options, cli.out, [&](int, int) { progress.advance(); });
+            sim::simulateDrive(options, out.path(), [&](int, int) { progress.advance(); });
             progress.finish();
+            out.commit();
             std::cerr << "trav simulate: wrote the drive " << cli.out << " (" << cli.frames << " frames of "
                       << cli.scenario << " at " << cli.time_of_day << ", seed " << cli.seed << "; next: trav bev --drive " << cli.out
                       << " --out DIR)\n";

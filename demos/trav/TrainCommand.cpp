@@ -2,6 +2,7 @@
 // `trav bev`; writes a model folder (model.yaml + weights.pt), losses.csv, loss_curve.png and a checkpoint.
 #include "../app/CliSupport.h"
 #include "Commands.h"
+#include "trav/io/StagedFolder.h"
 #include "trav/online/TrainingPrototypes.h"
 
 #include "trav/learning/Trainer.h"
@@ -11,6 +12,7 @@
 #include <cstdio>
 #include <iostream>
 #include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -52,8 +54,12 @@ namespace trav::app
         int runTrain(const TrainCommandOptions &cli)
         {
             const learning::TrainingConfig config = learning::loadTrainingConfig(cli.config);
-            createDirectories(cli.out);
-            learning::Trainer trainer(config, cli.data, cli.out, cli.device);
+            // A new model folder appears complete or not at all; --resume continues in the (complete) folder.
+            std::optional<io::StagedFolder> staged;
+            if (!cli.resume)
+                staged.emplace(cli.out);
+            const std::string out = staged ? staged->path() : cli.out;
+            learning::Trainer trainer(config, cli.data, out, cli.device);
             std::unique_ptr<ProgressBar> bar;
             const learning::TrainingResult result = trainer.run(cli.resume, [&](const learning::TrainingProgress &p) {
                 if (!bar)  // the first report says how many steps this run has left
@@ -67,10 +73,14 @@ namespace trav::app
                 std::cerr << "trav train: " << result.message << "\n";
                 return kExitNoSolution;
             }
-            std::cout << result.message << ", " << result.bevs_per_second << " BEVs/s; model in " << result.model_dir
-                      << "\n";
+            std::cout << result.message << ", " << result.bevs_per_second << " BEVs/s; model in " << cli.out << "\n";
+            const auto finish = [&] {
+                if (staged)
+                    staged->commit();
+                return kExitSuccess;
+            };
             if (config.method == learning::TrainingMethod::SchmidAutoencoder)
-                return kExitSuccess;  // scored by its reconstruction error, no prototypes
+                return finish();  // scored by its reconstruction error, no prototypes
             // The training set's prototypes, for `trav run --prototypes fixed` (the paper's ablation) and
             // `trav predict`; V-STRONG scores by the similarity to the mean trajectory feature: one prototype.
             online::TrainingPrototypeOptions prototypes;
@@ -81,7 +91,7 @@ namespace trav::app
             const online::TrainingSetPrototypes training_set =
                 online::trainingPrototypes(result.model_dir, cli.data, prototypes);
             online::saveTrainingSetPrototypes(training_set, result.model_dir);
-            std::cout << "training-set prototypes: " << training_set.bank.size() << " in " << result.model_dir
+            std::cout << "training-set prototypes: " << training_set.bank.size() << " in " << cli.out
                       << "/prototypes.json\n";
             if (training_set.mapping)
             {
@@ -89,12 +99,12 @@ namespace trav::app
                 std::cout << "similarity -> T: logistic, centre " << fit.mapping.centre << ", width " << fit.mapping.width
                           << " (fitted on " << fit.traversable << " traversable and " << fit.non_traversable
                           << " non-traversable labelled pixels; mean T " << fit.mean_traversable << " / "
-                          << fit.mean_non_traversable << ") in " << result.model_dir << "/"
+                          << fit.mean_non_traversable << ") in " << cli.out << "/"
                           << online::kSimilarityMappingFile << "\n";
             }
             else
                 std::cout << training_set.mapping_note << "; trav run maps similarity linearly\n";
-            return kExitSuccess;
+            return finish();
         }
     }  // namespace
 

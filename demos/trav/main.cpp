@@ -46,9 +46,15 @@ int main(int argc, char **argv)
 #ifdef TRAV_HAVE_LEARNING
     trav::online::keepFreedMemoryForReuse();  // the network's buffers, every frame: no page faults
 #endif
+    trav::app::installInterruptHandlers();
     try
     {
         return run();
+    }
+    catch (const trav::app::Interrupted &e)
+    {
+        std::cerr << "trav: " << e.what() << "\n";
+        return trav::app::kExitInterrupted;
     }
     catch (const trav::InputError &e)
     {

@@ -201,6 +201,22 @@ namespace trav::dataset
                                     grid);
     }
 
+    void requireOnlyDatasetEntries(const std::string &folder)
+    {
+        std::error_code error;
+        if (!fs::exists(folder, error))
+            return;
+        if (!fs::is_directory(folder, error))
+            throw InputError(folder + ": exists and is not a folder");
+        for (fs::directory_iterator it(folder, error), end; !error && it != end; it.increment(error))
+        {
+            const std::string name = it->path().filename().string();
+            if (std::find(std::begin(kDatasetEntries), std::end(kDatasetEntries), name) == std::end(kDatasetEntries))
+                throw InputError(folder + ": output folder is not empty (it holds '" + name +
+                                 "', which is not part of a dataset)");
+        }
+    }
+
     DatasetSummary buildDataset(const drive::Drive &drive, const std::string &out_folder,
                                 const DatasetOptions &options, const FrameObserver &observer)
     {

@@ -144,6 +144,8 @@ namespace trav::learning
             return problem("augmentation.brightness", "in [0, 1)", brightness);
         if (!in(contrast, 0.0, 0.999))
             return problem("augmentation.contrast", "in [0, 1)", contrast);
+        if (!in(colour_dropout, 0.0, 1.0))
+            return problem("augmentation.colour_dropout", "in [0, 1]", colour_dropout);
         return "";
     }
 
@@ -252,6 +254,7 @@ namespace trav::learning
             s.read("rotations", c.augmentation.rotations);
             s.read("brightness", c.augmentation.brightness);
             s.read("contrast", c.augmentation.contrast);
+            s.read("colour_dropout", c.augmentation.colour_dropout);
             s.rejectUnknown();
         }
         {
@@ -320,6 +323,7 @@ namespace trav::learning
         y << YAML::Key << "rotations" << YAML::Value << c.augmentation.rotations;
         y << YAML::Key << "brightness" << YAML::Value << c.augmentation.brightness;
         y << YAML::Key << "contrast" << YAML::Value << c.augmentation.contrast;
+        y << YAML::Key << "colour_dropout" << YAML::Value << c.augmentation.colour_dropout;
         y << YAML::EndMap;
         y << YAML::Key << "baseline" << YAML::Value << YAML::BeginMap;
         y << YAML::Key << "region_size" << YAML::Value << c.baseline.region_size;

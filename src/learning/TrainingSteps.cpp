@@ -3,10 +3,12 @@
 #include <ATen/ATen.h>
 
 #include <algorithm>
+#include <cmath>
 
 namespace trav::learning
 {
-    /// Flips / turns (image, label and observed mask together) and colour jitter (RGB only, coloured cells only).
+    /// Flips / turns (image, label and observed mask together), colour jitter (RGB only, coloured cells only) and
+    /// colour dropout (a box loses its colour; rgb+geometry input only).
     void augment(BevSample &sample, const AugmentationConfig &a, std::mt19937_64 &rng)
     {
         std::uniform_real_distribution<double> unit(0.0, 1.0);
@@ -44,6 +46,18 @@ namespace trav::learning
             at::Tensor jittered = ((rgb - mean) * contrast + mean) * brightness;
             sample.input = sample.input.clone();
             sample.input.slice(0, 0, 3).copy_(jittered.clamp(0.0, 1.0) * coloured);
+        }
+        if (a.colour_dropout > 0.0 && sample.input.size(0) > kColouredChannel && unit(rng) < a.colour_dropout)
+        {
+            const int64_t rows = sample.input.size(1), cols = sample.input.size(2);
+            const auto side = [&](int64_t n) { return std::max<int64_t>(1, std::llround(n * (0.3 + 0.7 * unit(rng)))); };
+            const int64_t box_rows = side(rows), box_cols = side(cols);
+            const int64_t row0 = static_cast<int64_t>(unit(rng) * static_cast<double>(rows - box_rows + 1));
+            const int64_t col0 = static_cast<int64_t>(unit(rng) * static_cast<double>(cols - box_cols + 1));
+            sample.input = sample.input.clone();
+            const at::Tensor box = sample.input.slice(1, row0, row0 + box_rows).slice(2, col0, col0 + box_cols);
+            box.slice(0, 0, 3).zero_();
+            box.select(0, kColouredChannel).zero_();
         }
         sample.input = sample.input.contiguous();
         sample.label = sample.label.contiguous();

@@ -1,5 +1,7 @@
 // The trav command line, end to end: a plan on a small map, and every bad input -> exit code 2, a
 // message naming what is wrong, and no output files.
+#include <sys/wait.h>
+
 #include "CliRunner.h"
 #include "trav/core/TraversabilityMap.h"
 #include "trav/io/RecordedMapIO.h"
@@ -275,6 +277,30 @@ namespace trav
             EXPECT_NE(outcome.output.find(c.expected), std::string::npos) << c.arguments << "\n" << outcome.output;
             EXPECT_FALSE(fs::exists(fresh)) << c.arguments;
         }
+
+        // All or nothing: a frame that fails half-way leaves no dataset and no staging folder behind ...
+        const auto leftovers = [&] {
+            std::vector<std::string> names;
+            for (const auto &entry : fs::directory_iterator(dir))
+                if (entry.path().filename().string().rfind(".fresh.partial-", 0) == 0)
+                    names.push_back(entry.path().filename().string());
+            return names;
+        };
+        fs::copy(dir / "drive", dir / "broken_drive", fs::copy_options::recursive);
+        fs::resize_file(dir / "broken_drive" / "lidar" / "000002.bin", 5);
+        outcome = runCommand("bev --drive " + (dir / "broken_drive").string() + " --out " + fresh);
+        EXPECT_EQ(outcome.exit_code, 2) << outcome.output;
+        EXPECT_NE(outcome.output.find("000002"), std::string::npos) << outcome.output;
+        EXPECT_FALSE(fs::exists(fresh));
+        EXPECT_TRUE(leftovers().empty());
+        // ... and so does SIGINT in the middle of a long simulation (exit 130).
+        const std::string interrupted = "timeout --preserve-status -s INT 3 " + std::string(TRAV_CLI) +
+                                        " simulate --frames 2000 --out " + fresh + " > /dev/null 2>&1";
+        const int status = std::system(interrupted.c_str());
+        EXPECT_TRUE(WIFEXITED(status)) << status;
+        EXPECT_EQ(WEXITSTATUS(status), 130);
+        EXPECT_FALSE(fs::exists(fresh));
+        EXPECT_TRUE(leftovers().empty());
         fs::remove_all(dir);
     }
 }  // namespace trav

@@ -1,6 +1,7 @@
 trav_add_test(trav_io_tests
   SOURCES
     AtomicFileTest.cpp
+    StagedFolderTest.cpp
     MapServerIOTest.cpp
     RecordedMapIOTest.cpp
     MovingAiIOTest.cpp

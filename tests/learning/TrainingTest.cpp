@@ -6,6 +6,7 @@
 #include "trav/learning/TraversabilityModel.h"
 
 #include "SyntheticBevData.h"
+#include "TrainingSteps.h"
 #include "ValidationScore.h"
 
 #include "trav/core/Error.h"
@@ -221,6 +222,51 @@ namespace trav::learning
         EXPECT_NE(config.validate().find("early_stopping_patience"), std::string::npos);
         fs::remove_all(data_dir);
         fs::remove_all(out);
+    }
+
+    // Colour dropout: with probability 1 a box of at least 30 % of each side loses R, G, B and the coloured flag;
+    // geometry, labels and the observed mask stay; with probability 0, or on RGB-only input, nothing changes.
+    TEST(Augmentation, ColourDropoutRemovesTheColourOfABoxAndNothingElse)
+    {
+        AugmentationConfig a;
+        a.flips = a.rotations = false;
+        a.brightness = a.contrast = 0.0;
+        a.colour_dropout = 1.0;
+        BevSample original;
+        original.input = at::rand({9, 40, 50}) * 0.5 + 0.25;
+        original.input.select(0, kColouredChannel).fill_(1.0);
+        original.label = at::randint(0, 256, {40, 50}, at::kByte);
+        original.observed = at::ones({40, 50}, at::kBool);
+        std::mt19937_64 rng(3);
+        for (int trial = 0; trial < 20; ++trial)
+        {
+            BevSample sample{original.input.clone(), original.label.clone(), original.observed.clone()};
+            augment(sample, a, rng);
+            const at::Tensor dropped = sample.input.select(0, kColouredChannel).eq(0);
+            const double cells = dropped.sum().item<double>();
+            EXPECT_GE(cells, 0.3 * 40 * 0.3 * 50 - 1e-9) << "trial " << trial;
+            for (int c = 0; c < 3; ++c)  // R, G, B are 0 exactly where the flag is
+            {
+                EXPECT_TRUE(sample.input.select(0, c).eq(0).equal(dropped)) << "channel " << c;
+            }
+            EXPECT_TRUE(sample.input.slice(0, 3, 8).equal(original.input.slice(0, 3, 8)));  // geometry
+            EXPECT_TRUE(sample.label.equal(original.label));
+            EXPECT_TRUE(sample.observed.equal(original.observed));
+            // A box: its rows and its columns are contiguous ranges, and every cell in their product is dropped.
+            const at::Tensor rows = dropped.any(1).nonzero().squeeze(1), cols = dropped.any(0).nonzero().squeeze(1);
+            EXPECT_EQ(cells, static_cast<double>(rows.size(0) * cols.size(0)));
+            EXPECT_EQ(rows[-1].item<int64_t>() - rows[0].item<int64_t>() + 1, rows.size(0));
+        }
+        a.colour_dropout = 0.0;
+        BevSample kept{original.input.clone(), original.label.clone(), original.observed.clone()};
+        augment(kept, a, rng);
+        EXPECT_TRUE(kept.input.equal(original.input));
+        a.colour_dropout = 1.0;
+        BevSample rgb_only{original.input.slice(0, 0, 3).clone(), original.label.clone(), original.observed.clone()};
+        augment(rgb_only, a, rng);
+        EXPECT_TRUE(rgb_only.input.equal(original.input.slice(0, 0, 3)));
+        a.colour_dropout = 1.5;
+        EXPECT_NE(a.validate().find("augmentation.colour_dropout"), std::string::npos);
     }
 
     TEST(Trainer, ResumesFromTheCheckpoint)

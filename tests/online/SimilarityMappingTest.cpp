@@ -50,10 +50,15 @@ namespace trav::online
 
     TEST(SimilarityMapping, LinearIsMonotoneAndClamped)
     {
-        SimilarityMapping mapping;
+        SimilarityMapping mapping;  // the default: the cosine's whole range, (s + 1) / 2
+        EXPECT_FLOAT_EQ(mapping(-1.0F), 0.0F);
+        EXPECT_FLOAT_EQ(mapping(-0.5F), 0.25F);
+        EXPECT_FLOAT_EQ(mapping(0.0F), 0.5F);
+        EXPECT_FLOAT_EQ(mapping(1.0F), 1.0F);
+        expectMonotoneInUnitRange(mapping);
+        mapping.zero_at = 0.0;  // clamped below 0
         EXPECT_FLOAT_EQ(mapping(-0.5F), 0.0F);
         EXPECT_FLOAT_EQ(mapping(0.25F), 0.25F);
-        EXPECT_FLOAT_EQ(mapping(1.0F), 1.0F);
         mapping.zero_at = 0.5;
         EXPECT_FLOAT_EQ(mapping(0.75F), 0.5F);
         expectMonotoneInUnitRange(mapping);

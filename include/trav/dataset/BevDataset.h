@@ -94,6 +94,10 @@ namespace trav::dataset
     /// \brief Called after each frame with its index (0-based), the frame count and its products.
     using FrameObserver = std::function<void(std::size_t index, std::size_t count, const FrameProducts &products)>;
 
+    /// \brief \throws InputError naming `folder` when it holds anything but a dataset's files and folders
+    /// (what `options.overwrite` may replace); nothing when it is absent or empty.
+    void requireOnlyDatasetEntries(const std::string &folder);
+
     /// \brief Builds the BEV and the labels of every frame of `drive`, in time order, and writes the
     /// dataset into `out_folder` (layout above). Each file is written atomically; index.csv and
     /// dataset.json are written last, so a folder with dataset.json is complete.

@@ -52,7 +52,10 @@ namespace trav::labels
         /// 0.1 x enclosure_radius (the hull test samples 32 directions).
         double enclosure_margin = 0.2;
         double surface_fit_radius = 0.3;    ///< [m], > 0
-        double surface_max_thickness = 0.3;  ///< ratio of the principal axes' standard deviations, in (0, 1]
+        /// \brief Ratio of the principal axes' standard deviations, in (0, 1]. 0.3 labelled the fringes of
+        /// vegetation as surfaces once the LiDAR had 64 beams (obstacle precision 0.929 on offroad-summer seed 3,
+        /// 12 frames); 0.15 keeps walls, trunks and rock faces (0.974 there, >= 0.995 on the other scenarios).
+        double surface_max_thickness = 0.15;
         int surface_min_points = 6;         ///< fewer feet in the fit radius: no surface, >= 2
         double surface_depth = 0.1;         ///< [m], >= 0
         double surface_label_radius = 0.07;  ///< [m], >= 0

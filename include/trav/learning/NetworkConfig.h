@@ -37,6 +37,8 @@ namespace trav::learning
     int channelCount(InputChannels channels);
     /// \brief The channel names of a layout, in order ("r", "g", "b", "height_max", ...).
     std::vector<std::string> channelNames(InputChannels channels);
+    /// \brief RgbAndGeometry's "coloured" channel (1 where a camera coloured the cell).
+    inline constexpr int kColouredChannel = 8;
 
     /// \brief Everything that defines the network's shape and what it was trained on.
     struct NetworkConfig

@@ -52,6 +52,14 @@ namespace trav::learning
         bool rotations = true;    ///< random turns by 0, 90, 180, 270 degrees
         double brightness = 0.2;  ///< RGB scaled by a factor in [1 - b, 1 + b], b in [0, 1)
         double contrast = 0.2;    ///< RGB spread about its mean scaled by [1 - c, 1 + c], c in [0, 1)
+        /// \brief Chance, in [0, 1], that a sample loses the colour of a random box (each side 30-100 % of the
+        /// BEV's): R, G, B and the "coloured" channel become 0 there, geometry stays. Only for rgb+geometry input.
+        /// Why it might help: the wheel tracks are always coloured (the camera saw them before the wheels did) while
+        /// the LiDAR sees obstacles all around, so the network may learn "no colour = not traversable", and a
+        /// forward camera leaves most of a live BEV uncoloured. Measured (docs/BENCHMARKS.md, 2026-12-21): 0.5
+        /// raised adaptive AUROC at dusk and night (+0.03/+0.04) and lowered it in daylight (-0.03), and lowered
+        /// fixed by 0.016 on average over six unseen drives: off by default.
+        double colour_dropout = 0.0;
 
         std::string validate() const;
     };

@@ -3,9 +3,11 @@
 /// \brief The documented, monotone rule from a pixel's cosine similarity to the prototype queue (section III-D)
 /// to traversability T in [0, 1], and its fit on a model's self-supervised training labels.
 ///
-/// The paper says only that T is "the similarity ... with a range of [0, 1]". Clamping the cosine to [0, 1]
-/// (Linear with the defaults, what runs use) saturates: features trained with InfoNCE at tau = 0.05 put nearly
-/// every pixel above 0.9, so most cells share the top codes. Logistic, T = 1 / (1 + exp(-(s - centre) / width)),
+/// The paper says only that T is "the similarity ... with a range of [0, 1]". The default, Linear over the cosine's
+/// whole range, T = (s + 1) / 2, keeps the order of every similarity. Clamping the cosine at 0 (the default until
+/// 2026-12-21) tied every cell whose feature points away from all prototypes at T = 0: with the one prototype an
+/// adaptive queue opens on a drive of one surface, 46 % of the observed cells of an unseen drive, and AUROC 0.843
+/// against 0.903 with the whole range (docs/BENCHMARKS.md, "Dense BEVs, night, and the similarity's whole range"). Logistic, T = 1 / (1 + exp(-(s - centre) / width)),
 /// with centre and width fitted by class-balanced logistic regression on the similarities of the training
 /// frames' traversable and non-traversable (self-supervised) labels, never on ground truth, is the opt-in
 /// alternative. Measured on the demo model it did worse (AUROC 0.849 -> 0.797): wheel tracks and sure obstacles
@@ -26,9 +28,9 @@ namespace trav::online
             Logistic  ///< T = 1 / (1 + exp(-(s - centre) / width))
         };
         Kind kind = Kind::Linear;
-        /// \brief Linear: the similarity mapped to T = 0, in [-1, one_at). The defaults (0, 1) read "orthogonal or
-        /// opposite to everything driven on" as 0 and "equal to a prototype" as 1.
-        double zero_at = 0.0;
+        /// \brief Linear: the similarity mapped to T = 0, in [-1, one_at). The defaults (-1, 1) read "opposite to
+        /// everything driven on" as 0, "orthogonal" as 1/2 and "equal to a prototype" as 1.
+        double zero_at = -1.0;
         double one_at = 1.0;  ///< Linear: the similarity mapped to T = 1, in (zero_at, 1]
         double centre = 0.5;  ///< Logistic: the similarity at T = 1/2, in [-1, 1]
         double width = 0.05;  ///< Logistic: similarity per unit of log-odds, in [1e-4, 10]
