@@ -88,6 +88,9 @@ namespace trav::learning
             };
             const std::size_t stem_col = column("stem");
             const std::size_t stamp_col = column("stamp");
+            const auto traversable_it = std::find(header.begin(), header.end(), "traversable_cells");
+            const bool has_traversable = traversable_it != header.end();
+            const auto traversable_col = static_cast<std::size_t>(traversable_it - header.begin());
             std::set<std::string> stems;
             int row = 1;
             while (std::getline(in, line))
@@ -106,6 +109,13 @@ namespace trav::learning
                     throw InputError(index + ": row " + std::to_string(row) + ": bad stamp '" + cells[stamp_col] + "'");
                 if (frame.stem.empty() || frame.stem.find('/') != std::string::npos)
                     throw InputError(index + ": row " + std::to_string(row) + ": bad stem '" + frame.stem + "'");
+                if (has_traversable)
+                {
+                    const std::string &text = traversable_col < cells.size() ? cells[traversable_col] : std::string();
+                    frame.traversable_cells = std::strtol(text.c_str(), &end, 10);
+                    if (text.empty() || *end != '\0' || frame.traversable_cells < 0)
+                        throw InputError(index + ": row " + std::to_string(row) + ": bad traversable_cells '" + text + "'");
+                }
                 if (!stems.insert(frame.stem).second)
                     throw InputError(index + ": row " + std::to_string(row) + ": duplicate stem '" + frame.stem + "'");
                 frames_.push_back(frame);

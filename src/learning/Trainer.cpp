@@ -145,6 +145,18 @@ namespace trav::learning
         if (train_frames_.empty())
             throw InputError("training: the training part (" + std::to_string(config_.train_fraction) + " of " +
                              std::to_string(dataset.size()) + " frames) is empty");
+        // Before any work: without a traversable label (the wheel tracks) every method has nothing to learn from.
+        long traversable = 0;
+        bool counted = true;
+        for (const std::size_t index : train_frames_)
+        {
+            counted = counted && dataset.frame(index).traversable_cells >= 0;
+            traversable += std::max(0L, dataset.frame(index).traversable_cells);
+        }
+        if (counted && traversable == 0)
+            throw InputError("training: the " + std::to_string(train_frames_.size()) +
+                             " training frames of the BEV folder(s) hold no traversable label (index.csv "
+                             "traversable_cells): do their drives have poses (the wheel tracks need them)?");
     }
 
     const std::vector<std::size_t> &Trainer::testFrames() const

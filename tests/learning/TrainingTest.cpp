@@ -224,6 +224,31 @@ namespace trav::learning
         fs::remove_all(out);
     }
 
+    // Validate before work: training frames whose index says they hold no traversable label are refused at once
+    // (naming the column), before any folder or epoch; an index without the column is read as before.
+    TEST(Trainer, RefusesTrainingFramesWithoutATraversableLabel)
+    {
+        const std::string data_dir = test::writeSyntheticBevFolder(test::freshDir("no_positive"), 5, kSize, 9);
+        std::ofstream(data_dir + "/index.csv")
+            << "stem,stamp,traversable_cells\n000000,0.0,0\n000001,0.1,0\n000002,0.2,0\n000003,0.3,0\n000004,0.4,0\n";
+        const std::string out = test::freshDir("no_positive_out") + "/model";
+        try
+        {
+            Trainer trainer(tinyTraining(), {data_dir}, out);
+            FAIL() << "accepted training frames without a traversable label";
+        }
+        catch (const InputError &e)
+        {
+            EXPECT_NE(std::string(e.what()).find("no traversable label"), std::string::npos) << e.what();
+        }
+        EXPECT_FALSE(std::filesystem::exists(out));
+        std::ofstream(data_dir + "/index.csv")
+            << "stem,stamp,traversable_cells\n000000,0.0,0\n000001,0.1,12\n000002,0.2,0\n000003,0.3,0\n000004,0.4,0\n";
+        EXPECT_NO_THROW(Trainer(tinyTraining(), {data_dir}, out));
+        std::ofstream(data_dir + "/index.csv") << "stem,stamp,traversable_cells\n000000,0.0,-3\n";
+        EXPECT_THROW(Trainer(tinyTraining(), {data_dir}, out), InputError);
+    }
+
     // Colour dropout: with probability 1 a box of at least 30 % of each side loses R, G, B and the coloured flag;
     // geometry, labels and the observed mask stay; with probability 0, or on RGB-only input, nothing changes.
     TEST(Augmentation, ColourDropoutRemovesTheColourOfABoxAndNothingElse)

@@ -32,6 +32,8 @@ namespace trav::learning
         std::string stem;   ///< file stem of its images
         double stamp = 0;   ///< [s]
         std::size_t drive = 0;  ///< index of `dir` among the dataset's folders
+        /// \brief Traversable-labelled cells (index.csv's traversable_cells); -1 when the index has no such column.
+        long traversable_cells = -1;
     };
 
     /// \brief One frame, loaded.
