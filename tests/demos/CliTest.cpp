@@ -293,8 +293,8 @@ namespace trav
         EXPECT_NE(outcome.output.find("000002"), std::string::npos) << outcome.output;
         EXPECT_FALSE(fs::exists(fresh));
         EXPECT_TRUE(leftovers().empty());
-        // ... and so does SIGINT in the middle of a long simulation (exit 130).
-        const std::string interrupted = "timeout --preserve-status -s INT 3 " + std::string(TRAV_CLI) +
+        // ... and so does SIGINT in the middle of a long simulation (exit 130; 6 s: after start-up even under ASan).
+        const std::string interrupted = "timeout --preserve-status -s INT 6 " + std::string(TRAV_CLI) +
                                         " simulate --frames 2000 --out " + fresh + " > /dev/null 2>&1";
         const int status = std::system(interrupted.c_str());
         EXPECT_TRUE(WIFEXITED(status)) << status;
