@@ -99,10 +99,20 @@ namespace trav::app
         /// The signal that asked the process to stop, 0 while none did (see installInterruptHandlers()).
         volatile std::sig_atomic_t interrupt_signal = 0;
 
+        /// Work that never reaches a progress step (a planner's solve, a stuck allocation) must still stop.
+        constexpr unsigned kSecondsToStop = 10;
+
+        extern "C" void exitInterrupted(int)
+        {
+            ::_exit(kExitInterrupted);  // async-signal-safe; an unfinished staging folder stays hidden
+        }
+
         extern "C" void recordInterrupt(int signal_number)
         {
             interrupt_signal = signal_number;
             std::signal(signal_number, SIG_DFL);  // a second one ends the process
+            std::signal(SIGALRM, exitInterrupted);
+            ::alarm(kSecondsToStop);
         }
     }  // namespace
 

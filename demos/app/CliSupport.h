@@ -29,9 +29,10 @@ namespace trav::app
         int signal_number;
     };
 
-    /// \brief Makes SIGINT and SIGTERM set a flag that throwIfInterrupted() turns into Interrupted (a second signal
-    /// ends the process at once). The flag is the process's only global mutable state: a signal handler can do
-    /// nothing else safely.
+    /// \brief Makes SIGINT and SIGTERM set a flag that throwIfInterrupted() turns into Interrupted. A second signal
+    /// ends the process at once, and so does the first one's 10 s alarm (exit 130) where the work reaches no progress
+    /// step in time (a planner's solve): then the hidden staging folder stays, for the next run to remove. The flag
+    /// is the process's only global mutable state: a signal handler can do nothing else safely.
     void installInterruptHandlers();
     /// \brief \throws Interrupted when a SIGINT or SIGTERM arrived since installInterruptHandlers().
     void throwIfInterrupted();

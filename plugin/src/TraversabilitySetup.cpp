@@ -44,6 +44,16 @@ namespace trav::plugin
     ob::StateSpacePtr makeStateSpace(const PlanningOptions &options, const GridGeometry &grid)
     {
         throwIfInvalid(options, "planning options");
+        // A limit before allocation: curves of a radius wider than the map leave it, and sampling their motions
+        // (about 2 pi r long) at the map's resolution took gigabytes for r = 1e12 m.
+        const double diagonal = grid.extent().norm();
+        if (options.space != SpaceType::SE2 && options.turning_radius > diagonal)
+        {
+            std::ostringstream why;
+            why << "turning_radius " << options.turning_radius << " m is larger than the map's diagonal " << diagonal
+                << " m (the limit: a vehicle that cannot turn within its map)";
+            throw InputError(why.str());
+        }
         ob::StateSpacePtr space;
         switch (options.space)
         {

@@ -161,6 +161,7 @@ namespace trav
             {"plan --map " + map_ + " --start 5,10,0 --goal 35,10,0 --space se3", "se3"},
             {"plan --map " + map_ + " --start 5,10,0 --goal 35,10,0 --footprint 4,-2,1", "width"},
             {"plan --map " + map_ + " --start 5,10,0 --goal 35,10,0 --turning-radius 0", "turning_radius"},
+            {"plan --map " + map_ + " --start 5,10,0 --goal 35,10,0 --turning-radius 1e12", "diagonal"},
             {"plan --map " + map_ + " --start 5,10,0", "--goal"},
             {"plan --map " + map_ + " --start 5,10,0 --goal 35,10,0 --time inf", "--time"},
             {"plan --map " + map_ + " --start 5,10,0 --goal 35,10,0 --time 1e9", "--time"},
@@ -353,6 +354,11 @@ namespace trav
         EXPECT_EQ(outcome.exit_code, 2) << outcome.output;
         EXPECT_NE(outcome.output.find("missing.json"), std::string::npos) << outcome.output;
         EXPECT_FALSE(fs::exists(dir / "bad_mapping"));
+        outcome = runCommand("run --drive " + path("drive") + " --model " + path("model") + " --out " +
+                             path("many_threads") + " --threads 100000");  // a limit, not 100,000 threads
+        EXPECT_EQ(outcome.exit_code, 2) << outcome.output;
+        EXPECT_NE(outcome.output.find("threads"), std::string::npos) << outcome.output;
+        EXPECT_FALSE(fs::exists(dir / "many_threads"));
 
         outcome = runCommand("run --drive " + path("drive") + " --model " + path("model") + " --out " + path("fixed") +
                              " --prototypes fixed");
