@@ -10,13 +10,15 @@
 
 namespace trav::test
 {
-    /// \brief The off-road summer world (seed 5), `frames` sweeps at the simulator's rate, into `folder`.
+    /// \brief The off-road summer world (seed 5), `frames` sweeps at the simulator's rate with a 32-beam LiDAR, into
+    /// `folder`.
     inline void simulateShortDrive(int frames, const std::string &folder)
     {
         sim::SimulationOptions options;
         options.scenario = sim::Scenario::OffroadSummer;
         options.seed = 5;
         options.frames = frames;
+        options.lidar.beams = 32;  // half the default: these tests check the layer, not the LiDAR (CI time)
         sim::simulateDrive(options, folder);
     }
 
