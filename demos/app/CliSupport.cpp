@@ -64,6 +64,14 @@ namespace trav::app
         throw InputError("unknown planner '" + name + "' (known: " + joinedPlannerNames() + ")");
     }
 
+    std::string threadsProblem(int threads)
+    {
+        if (threads >= 0 && threads <= kMaxThreads)
+            return "";
+        return "threads: must be in [0, " + std::to_string(kMaxThreads) + "] (0: LibTorch's default), got " +
+               std::to_string(threads);
+    }
+
     void createDirectories(const std::string &path)
     {
         std::error_code error;

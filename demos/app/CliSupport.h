@@ -47,6 +47,11 @@ namespace trav::app
     /// \brief \throws InputError listing the known planners when `name` is not one of them.
     void requireKnownPlanner(const std::string &name);
 
+    /// \brief The most LibTorch CPU threads a command accepts: a limit before work (100,000 hung `trav run`).
+    inline constexpr int kMaxThreads = 1024;
+    /// \brief Empty when `threads` lies in [0, kMaxThreads] (0: LibTorch's default), else what is wrong.
+    std::string threadsProblem(int threads);
+
     /// \brief Creates a folder (and its parents). \throws InputError when that fails.
     void createDirectories(const std::string &path);
     /// \brief \throws InputError naming `path` when it exists and is not an empty folder (commands never write into

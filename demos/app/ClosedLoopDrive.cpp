@@ -374,8 +374,8 @@ namespace trav::app
             return "turning_radius_margin: must be >= 1, got " + std::to_string(turning_radius_margin);
         if (!std::isfinite(integration_step) || integration_step <= 0.0 || integration_step > 0.05)
             return "integration_step: must lie in (0, 0.05] s, got " + std::to_string(integration_step);
-        if (threads < 0 || threads > 1024)
-            return "threads: must be in [0, 1024] (0: LibTorch's default), got " + std::to_string(threads);
+        if (std::string problem = threadsProblem(threads); !problem.empty())
+            return problem;
         if (std::string problem = simulation.lidar.validate(); !problem.empty())
             return "simulation.lidar." + problem;
         if (std::string problem = simulation.camera.validate(); !problem.empty())

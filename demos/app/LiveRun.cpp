@@ -149,8 +149,8 @@ namespace trav::app
             return "preview_frames: must be >= 1";
         if (!(plan_time > 0.0))
             return "plan_time: must be > 0 [s]";
-        if (threads < 0 || threads > 1024)
-            return "threads: must be in [0, 1024] (0: LibTorch's default), got " + std::to_string(threads);
+        if (std::string problem = threadsProblem(threads); !problem.empty())
+            return problem;
         if (goal && !goal->allFinite())
             return "goal: must be finite";
         if (std::string problem = layer.validate(); !problem.empty())

@@ -54,8 +54,8 @@ namespace trav::app
             return "model: required";
         if (out.empty())
             return "out: required";
-        if (threads < 0 || threads > 1024)
-            return "threads: must be in [0, 1024], got " + std::to_string(threads);
+        if (std::string problem = threadsProblem(threads); !problem.empty())
+            return problem;
         return "";
     }
 

@@ -501,8 +501,8 @@ namespace trav::app
             return "scenarios: at least one";
         if (train_seed == test_seed)
             return "test_seed: must differ from train_seed (" + std::to_string(train_seed) + "): never test on training worlds";
-        if (threads < 0 || threads > 1024)
-            return "threads: must be in [0, 1024], got " + std::to_string(threads);
+        if (std::string problem = threadsProblem(threads); !problem.empty())
+            return problem;
         return "";
     }
 
