@@ -24,7 +24,7 @@ add_library(trav_io
 )
 add_library(trav::io ALIAS trav_io)
 set_target_properties(trav_io PROPERTIES EXPORT_NAME io OUTPUT_NAME trav_io)
-target_link_libraries(trav_io PUBLIC trav_core PRIVATE opencv_core opencv_imgcodecs ${TRAV_YAML_TARGET}
+target_link_libraries(trav_io PUBLIC trav_core opencv_core PRIVATE opencv_imgcodecs ${TRAV_YAML_TARGET}
   $<BUILD_INTERFACE:trav_warnings>)
 
 # trav::curves — the real planar curve between two states of an OMPL SE(2)/Dubins/Reeds-Shepp space.

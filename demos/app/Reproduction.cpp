@@ -12,6 +12,7 @@
 #include "trav/eval/DriveEvaluation.h"
 #include "trav/eval/EvaluationReport.h"
 #include "trav/io/AtomicFile.h"
+#include "trav/io/ImageFile.h"
 #include "trav/io/StagedFolder.h"
 #include "trav/learning/Trainer.h"
 #include "trav/learning/TrainingConfig.h"
@@ -349,10 +350,7 @@ namespace trav::app
                 const std::string stem = d.frames()[d.frames().size() / 2].stem;
                 const std::string name = sim::toString(scenario);
                 const auto read = [&](const fs::path &file, int flags) {
-                    cv::Mat image = cv::imread(file.string(), flags);
-                    if (image.empty())
-                        throw InputError(file.string() + ": cannot read for the qualitative figure");
-                    return image;
+                    return io::readImage(file.string(), flags, file.string() + " (for the qualitative figure)");
                 };
                 std::vector<cv::Mat> tiles{
                     captionedTile(read(folders[0] / "bev_rgb" / (stem + ".png"), cv::IMREAD_COLOR), name + " BEV", kEdge),

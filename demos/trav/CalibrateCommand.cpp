@@ -4,6 +4,7 @@
 #include "Commands.h"
 
 #include "trav/core/Error.h"
+#include "trav/io/ImageFile.h"
 #include "trav/eval/Calibration.h"
 #include "trav/eval/PredictionImage.h"
 #include "trav/eval/Reliability.h"
@@ -48,9 +49,7 @@ namespace trav::app
 
             // Every frame of a dataset has the same BEV size: the first label gives it (the readers check the rest).
             const std::string first_label = (labels_dir / (stems.front() + ".png")).string();
-            const cv::Mat probe = cv::imread(first_label, cv::IMREAD_UNCHANGED);
-            if (probe.empty())
-                throw InputError(first_label + ": cannot be read as an image");
+            const cv::Mat probe = io::readImage(first_label, cv::IMREAD_UNCHANGED, first_label);
             const int cells = probe.rows;
 
             eval::ScoreHistogram labelled;

@@ -1,6 +1,7 @@
 #include "trav/bev/BevFiles.h"
 
 #include "trav/core/Error.h"
+#include "trav/io/ImageFile.h"
 #include "trav/io/AtomicFile.h"
 
 #include <opencv2/imgcodecs.hpp>
@@ -106,17 +107,7 @@ namespace trav::bev
 
         cv::Mat readPng(const fs::path &path, int type)
         {
-            cv::Mat image;
-            try
-            {
-                image = cv::imread(path.string(), cv::IMREAD_UNCHANGED);
-            }
-            catch (const cv::Exception &e)
-            {
-                throw InputError(path.string() + ": cannot read the PNG: " + e.what());
-            }
-            if (image.empty())
-                throw InputError(path.string() + ": missing or not an image");
+            const cv::Mat image = io::readImage(path.string(), cv::IMREAD_UNCHANGED, path.string());
             if (image.type() != type)
                 throw InputError(path.string() + ": must be " + cv::typeToString(type) + ", got " +
                                  cv::typeToString(image.type()));

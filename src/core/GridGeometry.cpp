@@ -1,8 +1,11 @@
 #include "trav/core/GridGeometry.h"
 
 #include "trav/core/Error.h"
+#include "trav/core/InputLimits.h"
 
+#include <algorithm>
 #include <cmath>
+#include <cstdint>
 #include <limits>
 #include <sstream>
 
@@ -18,6 +21,16 @@ namespace trav
             why << "origin must be finite [m], got (" << origin.x() << ", " << origin.y() << ")";
         else if (size_x <= 0 || size_y <= 0)
             why << "grid size must be positive, got " << size_x << " x " << size_y;
+        else if (std::int64_t{size_x} * size_y > limits::kMaxGridCells)
+            why << size_x << " x " << size_y << " cells is more than the limit of " << limits::kMaxGridCells
+                << " cells (limits::kMaxGridCells)";
+        else if (resolution * std::max(size_x, size_y) > limits::kMaxGridExtent)
+            why << "the grid spans " << resolution * std::max(size_x, size_y) << " m (resolution " << resolution
+                << " m x " << std::max(size_x, size_y) << " cells), more than the limit of " << limits::kMaxGridExtent
+                << " m (limits::kMaxGridExtent)";
+        else if (origin.cwiseAbs().maxCoeff() > limits::kMaxGridCoordinate)
+            why << "origin (" << origin.x() << ", " << origin.y() << ") m lies farther from 0 than the limit of "
+                << limits::kMaxGridCoordinate << " m (limits::kMaxGridCoordinate)";
         if (!why.str().empty())
             throw InputError("grid geometry: " + why.str());
     }

@@ -290,6 +290,8 @@ namespace trav::dataset
     std::vector<IndexRow> readIndex(const std::string &folder)
     {
         const std::string path = (fs::path(folder) / "index.csv").string();
+        if (fs::is_directory(path))
+            throw InputError(path + ": a folder, not the dataset index");
         std::ifstream file(path);
         if (!file)
             throw InputError(path + ": cannot open the dataset index (is '" + folder + "' a dataset folder?)");

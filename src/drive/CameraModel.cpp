@@ -11,7 +11,6 @@ namespace trav::drive
     namespace
     {
         constexpr double kMinDepth = 1e-6;                   ///< [m]: closer points are "behind" the camera
-        constexpr double kExtrinsicRotationTolerance = 1e-6;  ///< T_camera_lidar must be rigid
 
         /// d r_distorted / d r of the radial model, as a function of x = r^2: 1 + 3 k1 x + 5 k2 x^2 + 7 k3 x^3.
         double radialSlope(const PlumbBobCoefficients &c, double x)
@@ -117,8 +116,7 @@ namespace trav::drive
             return "distortion: must be finite";
         if (distortion_model == DistortionModel::None && !allZero(distortion))
             return "distortion: must be all zero with distortion_model none";
-        if (!T_camera_lidar.matrix().allFinite() ||
-            orthonormalityError(T_camera_lidar.linear()) > kExtrinsicRotationTolerance)
+        if (!isRigid(T_camera_lidar))
             return "T_camera_lidar: not a rigid transform";
         return "";
     }

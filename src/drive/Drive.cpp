@@ -6,6 +6,7 @@
 #include "SweepFiles.h"
 
 #include "trav/core/Error.h"
+#include "trav/io/ImageFile.h"
 
 #include <opencv2/imgcodecs.hpp>
 
@@ -51,20 +52,7 @@ namespace trav::drive
 
         cv::Mat readImage(const std::string &path, int flags)
         {
-            if (!detail::isFile(path))
-                throw InputError(path + ": missing image file");
-            cv::Mat image;
-            try
-            {
-                image = cv::imread(path, flags);
-            }
-            catch (const cv::Exception &e)
-            {
-                throw InputError(path + ": not a readable image: " + e.what());
-            }
-            if (image.empty())
-                throw InputError(path + ": not a readable image");
-            return image;
+            return io::readImage(path, flags, path);
         }
     }  // namespace
 

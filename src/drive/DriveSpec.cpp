@@ -12,8 +12,6 @@ namespace trav::drive
 {
     namespace
     {
-        constexpr double kExtrinsicRotationTolerance = 1e-6;
-
         std::string pathProblem(const std::string &field, const std::string &path)
         {
             const std::string problem = detail::relativePathProblem(path);
@@ -50,8 +48,7 @@ namespace trav::drive
         {
             if (std::string problem = pathProblem("lidar.folder", lidar.folder); !problem.empty())
                 return problem;
-            if (!lidar.T_vehicle_lidar.matrix().allFinite() ||
-                orthonormalityError(lidar.T_vehicle_lidar.linear()) > kExtrinsicRotationTolerance)
+            if (!isRigid(lidar.T_vehicle_lidar))
                 return "lidar.T_vehicle_lidar: not a rigid transform";
             return "";
         }

@@ -21,8 +21,6 @@ namespace trav::drive
     {
         namespace fs = std::filesystem;
 
-        constexpr double kPoseRotationTolerance = 1e-6;
-
         std::string relativeFile(const std::string &folder, const std::string &stem, const std::string &extension)
         {
             return (fs::path(folder) / (stem + extension)).generic_string();
@@ -64,7 +62,7 @@ namespace trav::drive
 
         void requireRigid(const Eigen::Isometry3d &T, const std::string &what)
         {
-            if (!T.matrix().allFinite() || orthonormalityError(T.linear()) > kPoseRotationTolerance)
+            if (!isRigid(T))
                 throw InputError(what + ": not a rigid transform (non-finite or non-orthonormal rotation)");
         }
 

@@ -1,6 +1,7 @@
 #include "SweepFiles.h"
 
 #include "trav/core/Error.h"
+#include "trav/core/InputLimits.h"
 
 #include <cmath>
 #include <cstdint>
@@ -37,10 +38,11 @@ namespace trav::drive::detail
             return values;
         }
 
-        void requireIndexable(const std::string &path, std::size_t points)
+        void requireWithinPointLimit(const std::string &path, std::size_t points)
         {
-            if (points > std::numeric_limits<std::uint32_t>::max())
-                throw InputError(path + ": too many points (" + std::to_string(points) + ")");
+            if (points > static_cast<std::size_t>(limits::kMaxPointsPerSweep))
+                throw InputError(path + ": " + std::to_string(points) + " points is more than the limit of " +
+                                 std::to_string(limits::kMaxPointsPerSweep) + " points (limits::kMaxPointsPerSweep)");
         }
     }  // namespace
 
@@ -56,7 +58,7 @@ namespace trav::drive::detail
     PointCloud readKittiBin(const std::string &path)
     {
         const std::size_t points = kittiBinPointCount(path);
-        requireIndexable(path, points);
+        requireWithinPointLimit(path, points);
         const std::vector<float> values = readFloats(path, points * kFloatsPerPoint);
         PointCloud cloud;
         cloud.raw_point_count = points;

@@ -2,6 +2,7 @@
 #include "SweepFiles.h"
 
 #include "trav/core/Error.h"
+#include "trav/core/InputLimits.h"
 
 #include <pcl/PCLPointCloud2.h>
 #include <pcl/io/pcd_io.h>
@@ -34,6 +35,8 @@ namespace trav::drive::detail
             std::size_t height = 1;
             std::optional<std::size_t> points;
             std::string data;
+            std::uintmax_t data_offset = 0;  ///< where the point data begins [bytes]
+            std::uintmax_t file_size = 0;    ///< [bytes]
         };
 
         [[noreturn]] void failCorrupt(const std::string &path, const std::string &why)
@@ -55,6 +58,9 @@ namespace trav::drive::detail
             if (words.size() != 1 || words[0].empty() ||
                 !std::all_of(words[0].begin(), words[0].end(), [](unsigned char c) { return std::isdigit(c) != 0; }))
                 failCorrupt(path, keyword + " must be one non-negative integer");
+            if (words[0].size() > 12)
+                failCorrupt(path, keyword + " " + words[0] + " is more than the limit of " +
+                                      std::to_string(limits::kMaxPointsPerSweep) + " points (limits::kMaxPointsPerSweep)");
             return static_cast<std::size_t>(std::stoull(words[0]));
         }
 
@@ -97,7 +103,11 @@ namespace trav::drive::detail
                     continue;
                 storeHeaderLine(path, keyword, wordsAfterKeyword(words), header);
                 if (keyword == "DATA")
+                {
+                    header.data_offset = static_cast<std::uintmax_t>(in.tellg());
+                    header.file_size = std::filesystem::file_size(path, error);
                     return header;
+                }
             }
             failCorrupt(path, "no DATA line in its header");
         }
@@ -119,11 +129,62 @@ namespace trav::drive::detail
                 const bool valid_type = type == "I" || type == "U" || (type == "F" && (size == "4" || size == "8"));
                 if (!valid_size || !valid_type)
                     failCorrupt(path, "field '" + header.fields[i] + "' has SIZE " + size + " and TYPE " + type);
+                const std::string &count = header.counts[i];
+                if (count.empty() || count.size() > 6 || count.find_first_not_of("0123456789") != std::string::npos ||
+                    std::stoul(count) == 0)
+                    failCorrupt(path, "field '" + header.fields[i] + "' has COUNT '" + count +
+                                          "' (a positive integer below 10^6 expected)");
             }
             for (const char *required : {"x", "y", "z"})
                 if (std::find(header.fields.begin(), header.fields.end(), required) == header.fields.end())
                     throw InputError(path + ": PCD sweep has no field '" + std::string(required) +
                                      "' (x, y and z are required)");
+        }
+
+        /// The header's promise against the file's size, before PCL allocates for the declared points: a binary
+        /// body holds every point's bytes, an ascii one at least one byte per value, a compressed one declares
+        /// the uncompressed size of exactly those bytes.
+        void requireDataForDeclaredPoints(const std::string &path, const PcdHeader &header)
+        {
+            std::uintmax_t point_bytes = 0;
+            std::uintmax_t values = 0;
+            for (std::size_t i = 0; i < header.fields.size(); ++i)
+            {
+                const std::uintmax_t count = std::stoul(header.counts[i]);
+                point_bytes += std::stoul(header.sizes[i]) * count;
+                values += count;
+            }
+            const std::uintmax_t points = *header.points;
+            const std::uintmax_t body = header.file_size > header.data_offset ? header.file_size - header.data_offset : 0;
+            const auto fail = [&](std::uintmax_t needed) {
+                failCorrupt(path, "its header declares " + std::to_string(points) + " points (" + std::to_string(needed) +
+                                      " bytes of " + header.data + " data), the file holds " + std::to_string(body) +
+                                      " bytes after the header");
+            };
+            if (header.data == "binary" && body < points * point_bytes)
+                fail(points * point_bytes);
+            if (header.data == "ascii" && body < points * values)
+                fail(points * values);
+            if (header.data == "binary_compressed")
+            {
+                std::ifstream in(path, std::ios::binary);
+                in.seekg(static_cast<std::streamoff>(header.data_offset));
+                unsigned char sizes[8] = {};
+                if (!in.read(reinterpret_cast<char *>(sizes), sizeof(sizes)))
+                    fail(8);
+                const auto little = [&](int at) {
+                    return std::uint32_t{sizes[at]} | std::uint32_t{sizes[at + 1]} << 8 |
+                           std::uint32_t{sizes[at + 2]} << 16 | std::uint32_t{sizes[at + 3]} << 24;
+                };
+                const std::uintmax_t compressed = little(0);
+                const std::uintmax_t uncompressed = little(4);
+                if (uncompressed != points * point_bytes)
+                    failCorrupt(path, "its compressed data unpacks to " + std::to_string(uncompressed) +
+                                          " bytes, the header's " + std::to_string(points) + " points need " +
+                                          std::to_string(points * point_bytes));
+                if (body < 8 + compressed)
+                    fail(8 + compressed);
+            }
         }
 
         PcdHeader checkedHeader(const std::string &path)
@@ -139,8 +200,10 @@ namespace trav::drive::detail
             header.points = points;
             if (header.data != "ascii" && header.data != "binary" && header.data != "binary_compressed")
                 failCorrupt(path, "DATA '" + header.data + "' is not ascii, binary or binary_compressed");
-            if (points > std::numeric_limits<std::uint32_t>::max())
-                failCorrupt(path, "too many points (" + std::to_string(points) + ")");
+            if (points > static_cast<std::size_t>(limits::kMaxPointsPerSweep))
+                failCorrupt(path, "WIDTH x HEIGHT = " + std::to_string(points) + " points is more than the limit of " +
+                                      std::to_string(limits::kMaxPointsPerSweep) + " points (limits::kMaxPointsPerSweep)");
+            requireDataForDeclaredPoints(path, header);
             return header;
         }
 

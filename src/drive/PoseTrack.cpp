@@ -12,9 +12,7 @@ namespace trav::drive
     namespace
     {
         /// Rotations handed to a PoseTrack must be rotations already (files are re-orthonormalised on
-        /// reading); this only catches garbage.
-        constexpr double kPoseRotationTolerance = 1e-6;
-
+        /// reading): isRigid() only catches garbage.
         void requireValidPoses(const std::vector<double> &stamps, const std::vector<Eigen::Isometry3d> &poses)
         {
             if (stamps.size() != poses.size())
@@ -28,8 +26,7 @@ namespace trav::drive
                 if (i > 0 && !(stamps[i] > stamps[i - 1]))
                     throw InputError(which + ": stamp " + std::to_string(stamps[i]) +
                                      " is not greater than the previous one (" + std::to_string(stamps[i - 1]) + ")");
-                if (!poses[i].matrix().allFinite() ||
-                    orthonormalityError(poses[i].linear()) > kPoseRotationTolerance)
+                if (!isRigid(poses[i]))
                     throw InputError(which + ": not a rigid transform (non-finite or non-orthonormal rotation)");
             }
         }

@@ -21,6 +21,11 @@ namespace trav::drive
         }
     }  // namespace
 
+    bool isRigid(const Eigen::Isometry3d &T)
+    {
+        return T.matrix().allFinite() && orthonormalityError(T.linear()) <= kRigidTolerance;
+    }
+
     double orthonormalityError(const Eigen::Matrix3d &R)
     {
         return (R.transpose() * R - Eigen::Matrix3d::Identity()).cwiseAbs().maxCoeff();

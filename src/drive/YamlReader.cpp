@@ -1,6 +1,7 @@
 #include "YamlReader.h"
 
 #include "trav/core/Error.h"
+#include "trav/core/InputLimits.h"
 
 #include <cmath>
 #include <limits>
@@ -40,6 +41,7 @@ namespace trav::drive::detail
 
     YAML::Node loadYamlFile(const std::string &path)
     {
+        requireRegularFile(path, path);
         try
         {
             return YAML::LoadFile(path);

@@ -1,6 +1,7 @@
 #include "trav/eval/Calibration.h"
 
 #include "trav/core/Error.h"
+#include "trav/core/InputLimits.h"
 
 #include <nlohmann/json.hpp>
 
@@ -92,6 +93,7 @@ namespace trav::eval
 
     IsotonicCalibration loadCalibration(const std::string &path)
     {
+        requireRegularFile(path, path + " (calibration)");
         std::ifstream in(path);
         if (!in)
             throw InputError(path + ": cannot be read");

@@ -3,6 +3,7 @@
 #include "EvalFiles.h"
 
 #include "trav/core/Error.h"
+#include "trav/core/InputLimits.h"
 
 #include <nlohmann/json.hpp>
 
@@ -38,6 +39,7 @@ namespace trav::eval
             std::error_code error;
             if (!fs::exists(path, error))
                 return {};
+            requireRegularFile(path, path);
             std::ifstream in(path);
             nlohmann::json run;
             try

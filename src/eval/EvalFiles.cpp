@@ -1,6 +1,8 @@
 #include "EvalFiles.h"
 
 #include "trav/core/Error.h"
+#include "trav/core/InputLimits.h"
+#include "trav/io/ImageFile.h"
 
 #include <opencv2/imgcodecs.hpp>
 #include <yaml-cpp/yaml.h>
@@ -48,22 +50,7 @@ namespace trav::eval::detail
 
     cv::Mat readGray8(const std::string &path, const std::string &what, int cells)
     {
-        std::error_code error;
-        if (!fs::exists(path, error))
-            throw InputError(what + ": file does not exist");
-        if (!fs::is_regular_file(path, error))
-            throw InputError(what + ": not a regular file");
-        cv::Mat image;
-        try
-        {
-            image = cv::imread(path, cv::IMREAD_UNCHANGED);
-        }
-        catch (const cv::Exception &e)
-        {
-            throw InputError(what + ": cannot be decoded: " + e.what());
-        }
-        if (image.empty())
-            throw InputError(what + ": unreadable, corrupt or not an image format OpenCV can read");
+        const cv::Mat image = io::readImage(path, cv::IMREAD_UNCHANGED, what);
         if (image.depth() != CV_8U || image.channels() != 1)
             throw InputError(what + ": must be 8-bit single channel, is " + std::to_string(8 * image.elemSize1()) +
                              "-bit with " + std::to_string(image.channels()) + " channel(s)");
@@ -146,6 +133,7 @@ namespace trav::eval::detail
         std::error_code error;
         if (!fs::exists(path, error))
             return layout;
+        requireRegularFile(path, "'" + path + "'");
         YAML::Node root;
         try
         {

@@ -1,6 +1,8 @@
 #include "ImageFiles.h"
 
 #include "trav/core/Error.h"
+#include "trav/core/InputLimits.h"
+#include "trav/io/ImageFile.h"
 
 #include <opencv2/imgcodecs.hpp>
 
@@ -8,6 +10,26 @@
 #include <filesystem>
 #include <fstream>
 #include <optional>
+
+namespace trav::io
+{
+    cv::Mat readImage(const std::string &path, int imread_flags, const std::string &what)
+    {
+        requireImageWithinLimits(path, what);
+        cv::Mat image;
+        try
+        {
+            image = cv::imread(path, imread_flags);
+        }
+        catch (const cv::Exception &e)
+        {
+            throw InputError(what + ": cannot be decoded: " + e.what());
+        }
+        if (image.empty())
+            throw InputError(what + ": unreadable, corrupt or not an image format OpenCV can read");
+        return image;
+    }
+}  // namespace trav::io
 
 namespace trav::io::detail
 {
@@ -83,23 +105,9 @@ namespace trav::io::detail
 
     cv::Mat readImageFile(const std::string &path, const std::string &what)
     {
-        std::error_code error;
-        if (!fs::exists(path, error))
-            throw InputError(what + ": file does not exist");
-        if (!fs::is_regular_file(path, error))
-            throw InputError(what + ": not a regular file");
+        requireRegularFile(path, what);
         requireSupportedNetpbm(path, what);
-        cv::Mat image;
-        try
-        {
-            image = cv::imread(path, cv::IMREAD_UNCHANGED);
-        }
-        catch (const cv::Exception &e)
-        {
-            throw InputError(what + ": cannot be decoded: " + e.what());
-        }
-        if (image.empty())
-            throw InputError(what + ": unreadable, corrupt or not an image format OpenCV can read");
+        cv::Mat image = readImage(path, cv::IMREAD_UNCHANGED, what);
         requireSupportedLayout(image, what);
         return image;
     }

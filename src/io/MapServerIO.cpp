@@ -359,7 +359,14 @@ namespace trav::io
 
         GridGeometry geometryOf(const MapServerMetadata &metadata, int cols, int rows)
         {
-            return GridGeometry(metadata.resolution, metadata.origin, cols, rows);
+            try
+            {
+                return GridGeometry(metadata.resolution, metadata.origin, cols, rows);
+            }
+            catch (const InputError &e)
+            {
+                throw InputError("map YAML '" + metadata.yaml_path + "': " + e.what());
+            }
         }
 
         std::string describeImage(const std::string &image, const std::string &field, const std::string &yaml)

@@ -1,10 +1,12 @@
 #include "trav/io/MovingAiIO.h"
 
 #include "trav/core/Error.h"
+#include "trav/core/InputLimits.h"
 
 #include <cctype>
 #include <cmath>
 #include <cstdio>
+#include <filesystem>
 #include <fstream>
 #include <sstream>
 #include <utility>
@@ -17,7 +19,7 @@ namespace trav::io
         class LineReader
         {
         public:
-            explicit LineReader(const std::string &path) : path_(path), in_(path)
+            explicit LineReader(const std::string &path) : path_(path), in_((requireRegularFile(path, "'" + path + "'"), path))
             {
                 if (!in_)
                     throw InputError("'" + path + "': cannot open the file");
@@ -256,7 +258,22 @@ namespace trav::io
         requireValidPlacement(path, resolution, origin);
         LineReader lines(path);
         const MapSize size = readHeader(lines);
-        TraversabilityMap map(GridGeometry(resolution, origin, size.width, size.height));
+        // Checked before the map is allocated: a header may declare far more cells than the file holds.
+        std::error_code error;
+        const std::uintmax_t bytes = std::filesystem::file_size(path, error);
+        if (!error && static_cast<std::uintmax_t>(size.width) * static_cast<std::uintmax_t>(size.height) > bytes)
+            lines.fail("the header declares " + std::to_string(size.width) + " x " + std::to_string(size.height) +
+                       " cells, but the file holds only " + std::to_string(bytes) + " bytes");
+        TraversabilityMap map = [&] {
+            try
+            {
+                return TraversabilityMap(GridGeometry(resolution, origin, size.width, size.height));
+            }
+            catch (const InputError &e)
+            {
+                lines.fail(e.what());
+            }
+        }();
         readRows(lines, size, map, options);
         return map;
     }

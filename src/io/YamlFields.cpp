@@ -1,6 +1,7 @@
 #include "YamlFields.h"
 
 #include "trav/core/Error.h"
+#include "trav/core/InputLimits.h"
 
 #include <charconv>
 #include <cmath>
@@ -11,6 +12,7 @@ namespace trav::io::detail
 {
     YAML::Node loadYamlFile(const std::string &path, const std::string &what)
     {
+        requireRegularFile(path, what + " '" + path + "'");
         try
         {
             return YAML::LoadFile(path);

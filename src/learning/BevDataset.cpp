@@ -1,6 +1,7 @@
 #include "trav/learning/BevDataset.h"
 
 #include "trav/core/Error.h"
+#include "trav/core/InputLimits.h"
 
 #include <ATen/ATen.h>
 #include <opencv2/core.hpp>
@@ -49,8 +50,7 @@ namespace trav::learning
 
         cv::Mat readImage(const std::string &path, int depth, int channels, const NetworkConfig &config)
         {
-            if (!fs::is_regular_file(path))
-                throw InputError(path + ": missing");
+            requireImageWithinLimits(path, path);
             cv::Mat image = cv::imread(path, cv::IMREAD_UNCHANGED);
             if (image.empty())
                 throw InputError(path + ": unreadable image");
@@ -73,6 +73,8 @@ namespace trav::learning
         for (std::size_t d = 0; d < dirs.size(); ++d)
         {
             const std::string index = (fs::path(dirs[d]) / "index.csv").string();
+            if (fs::is_directory(index))
+                throw InputError(index + ": a folder, not the dataset index");
             std::ifstream in(index);
             if (!in)
                 throw InputError(index + ": missing (is " + dirs[d] + " a folder written by `trav bev`?)");

@@ -1,6 +1,7 @@
 #include "trav/learning/TrainingConfig.h"
 
 #include "trav/core/Error.h"
+#include "trav/core/InputLimits.h"
 
 #include <yaml-cpp/yaml.h>
 
@@ -193,6 +194,7 @@ namespace trav::learning
 
     TrainingConfig loadTrainingConfig(const std::string &path)
     {
+        requireRegularFile(path, path + " (training config)");
         YAML::Node root;
         try
         {

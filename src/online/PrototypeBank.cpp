@@ -1,6 +1,7 @@
 #include "trav/online/PrototypeBank.h"
 
 #include "trav/core/Error.h"
+#include "trav/core/InputLimits.h"
 
 #include "SimilarityKernel.h"
 
@@ -314,6 +315,7 @@ namespace trav::online
     {
         nlohmann::json parseBankFile(const std::string &path)
         {
+            requireRegularFile(path, path + " (prototype bank)");
             std::ifstream file(path);
             if (!file)
                 throw InputError(path + ": cannot open the prototype bank");

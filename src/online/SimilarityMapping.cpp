@@ -1,6 +1,7 @@
 #include "trav/online/SimilarityMapping.h"
 
 #include "trav/core/Error.h"
+#include "trav/core/InputLimits.h"
 #include "trav/io/AtomicFile.h"
 
 #include <nlohmann/json.hpp>
@@ -169,6 +170,7 @@ namespace trav::online
 
     SimilarityMapping loadSimilarityMapping(const std::string &path)
     {
+        requireRegularFile(path, path + " (similarity mapping)");
         std::ifstream file(path);
         if (!file)
             throw InputError(path + ": cannot open the similarity mapping");

@@ -1,5 +1,6 @@
 #include "trav/sim/Sensors.h"
 
+#include "Units.h"
 #include "Noise.h"
 #include "RigidCheck.h"
 
@@ -13,7 +14,7 @@ namespace trav::sim
 {
     namespace
     {
-        constexpr double kDegree = 3.14159265358979323846 / 180.0;
+        using detail::kDegree;
         constexpr double kCameraMaxRange = 300.0;  ///< [m]
         constexpr double kGamma = 2.2;
 

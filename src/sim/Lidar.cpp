@@ -1,5 +1,6 @@
 #include "trav/sim/Sensors.h"
 
+#include "Units.h"
 #include "Noise.h"
 #include "RigidCheck.h"
 
@@ -12,8 +13,8 @@ namespace trav::sim
 {
     namespace
     {
-        constexpr double kDegree = 3.14159265358979323846 / 180.0;
-        constexpr double kTwoPi = 6.283185307179586;
+        using detail::kDegree;
+        using detail::kTwoPi;
 
         double dropoutProbability(const LidarOptions &options, SurfaceClass surface)
         {

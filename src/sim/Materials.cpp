@@ -1,5 +1,6 @@
 #include "Materials.h"
 
+#include "Units.h"
 #include "Noise.h"
 
 #include <cmath>
@@ -8,8 +9,6 @@ namespace trav::sim::detail
 {
     namespace
     {
-        constexpr double kPi = 3.14159265358979323846;
-        constexpr double kRutOffset = 0.8;  ///< wheel ruts' distance from the centreline [m]
         constexpr double kRutHalfWidth = 0.3;
         constexpr double kGrassStripHalfWidth = 0.35;
 

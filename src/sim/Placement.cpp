@@ -1,5 +1,6 @@
 #include "Placement.h"
 
+#include "Units.h"
 #include "Materials.h"
 #include "RouteBuilder.h"
 
@@ -9,7 +10,6 @@ namespace trav::sim::detail
 {
     namespace
     {
-        constexpr double kTwoPi = 6.283185307179586;
         constexpr double kHectare = 10000.0;
 
         /// How many of one kind of patch, how big, and where.

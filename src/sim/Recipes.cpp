@@ -1,12 +1,12 @@
 #include "Recipes.h"
 
+#include "Units.h"
 #include <cmath>
 
 namespace trav::sim::detail
 {
     namespace
     {
-        constexpr double kDegree = 3.14159265358979323846 / 180.0;
 
         Eigen::Vector3d sunDirection(double azimuth_deg, double elevation_deg)
         {

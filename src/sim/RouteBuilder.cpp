@@ -1,5 +1,6 @@
 #include "RouteBuilder.h"
 
+#include "Units.h"
 #include "WorldData.h"
 
 #include <cmath>
@@ -10,7 +11,6 @@ namespace trav::sim::detail
 {
     namespace
     {
-        constexpr double kTwoPi = 6.283185307179586;
         constexpr int kWaypoints = 9;
         constexpr int kSplineSamplesPerSegment = 64;
         constexpr int kMaxSmoothingPasses = 200;

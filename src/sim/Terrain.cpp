@@ -1,5 +1,6 @@
 #include "Terrain.h"
 
+#include "Units.h"
 #include "Materials.h"
 #include "RouteBuilder.h"
 
@@ -9,7 +10,6 @@ namespace trav::sim::detail
 {
     namespace
     {
-        constexpr double kRutOffset = 0.8;
         constexpr double kKerbHeight = 0.09;  ///< sidewalk above the asphalt [m]
 
         double rollingHeight(std::uint64_t seed, double x, double y)

@@ -1,3 +1,5 @@
+#include "Units.h"
+
 #include "trav/core/Error.h"
 #include "trav/sim/World.h"
 
@@ -7,7 +9,7 @@ namespace trav::sim
 {
     namespace
     {
-        constexpr double kDegree = 3.14159265358979323846 / 180.0;
+        using detail::kDegree;
 
         /// The daylight's sun turned down to `elevation_deg` above the horizon, same azimuth.
         Eigen::Vector3d sunAtElevation(const Eigen::Vector3d &day_sun, double elevation_deg)

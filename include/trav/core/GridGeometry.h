@@ -38,7 +38,9 @@ namespace trav
         /// \param resolution edge length of a cell [m], finite and > 0
         /// \param origin world position of the lower-left corner of cell (0, 0) [m], finite
         /// \param size_x number of cells along x (> 0); \param size_y number of cells along y (> 0)
-        /// \throws InputError naming the bad value.
+        /// \throws InputError naming the bad value, also beyond the limits of trav/core/InputLimits.h:
+        /// at most limits::kMaxGridCells cells, spanning at most limits::kMaxGridExtent [m] along x and y,
+        /// with an origin within limits::kMaxGridCoordinate [m] of 0.
         GridGeometry(double resolution, const Eigen::Vector2d &origin, int size_x, int size_y);
 
         /// \brief Edge length of a cell [m].

@@ -18,6 +18,13 @@ namespace trav::drive
     /// \brief max_ij |(R^T R - I)_ij|: 0 for an exact rotation.
     double orthonormalityError(const Eigen::Matrix3d &R);
 
+    /// \brief A transform that trav is given already built (an extrinsic, a pose), not read from numbers, is
+    /// rigid when its rotation's orthonormalityError() is at most this.
+    constexpr double kRigidTolerance = 1e-6;
+
+    /// \brief True when `T` is finite and its rotation orthonormal to kRigidTolerance.
+    bool isRigid(const Eigen::Isometry3d &T);
+
     /// \brief The rotation nearest to `R` in the Frobenius norm (the polar factor U V^T of R's SVD) when
     /// orthonormalityError(R) < kRotationTolerance and det(R) > 0; `R` itself when it is orthonormal to
     /// 1e-12 already; std::nullopt otherwise (too far off, a reflection, or not finite).
