@@ -1,8 +1,8 @@
 #!/usr/bin/env bash
 # The test command: installs the Debian packages, builds trav and runs every test.
-#   scripts/test.sh           Release build + ctest, then ASan+UBSan build + ctest, then TSan on the
-#                             threaded tests (what CI runs)
-#   scripts/test.sh --quick   the Release build and its tests only
+#   scripts/test.sh           what CI runs: the Release build with the suites that need it, then the ASan+UBSan
+#                             build with every other suite, then TSan on the threaded suites
+#   scripts/test.sh --quick   the Release build and every suite in it (no sanitizers)
 set -euo pipefail
 cd "$(dirname "$0")/.."
 ROOT=$(pwd)
@@ -27,14 +27,25 @@ build_and_test() {  # name, ctest filter ('' = all), cmake args...
 }
 
 mkdir -p build
-build_and_test release "" -DCMAKE_BUILD_TYPE=Release
+if [ "$QUICK" -eq 1 ]; then
+  build_and_test release "" -DCMAKE_BUILD_TYPE=Release -DTRAV_TEST_DIRS=
+else
+  # CI runs each test once where it checks most: the Release job builds the whole library and command line
+  # but only the suites that the ASan+UBSan job below does not run (TRAV_SLOW_TESTS' end-to-end tests in online/
+  # and demos/, the installed-package consumer, the benchmarks' build) and those whose optimised build is what
+  # they check (the OMPL-facing core, curves, plugin and planners suites, the command line and its bad-input
+  # catalogue); every other suite runs under ASan+UBSan only. Building the perception and learning suites
+  # twice was ~8 of CI's 45 minutes.
+  build_and_test release "" -DCMAKE_BUILD_TYPE=Release \
+    "-DTRAV_TEST_DIRS=core;curves;plugin;planners;online;demos;cli;consumer;benchmarks"
+fi
 if [ "$QUICK" -eq 0 ]; then
   export ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1
   # The end-to-end tests (TRAV_SLOW_TESTS: training on a generated drive, trav reproduce --quick) run in Release
   # only: under ASan the first took 19 minutes (it passed), and each of their parts (simulator, dataset, trainer,
   # baselines, cost layer, CLI) has its own suite here.
   # One process per test executable here (TRAV_TEST_PROCESS_PER_EXECUTABLE): a process costs ~0.5 s under ASan.
-  build_and_test asan-ubsan "" -DCMAKE_BUILD_TYPE=RelWithDebInfo -DTRAV_SANITIZE=ON \
+  build_and_test asan-ubsan "" -DCMAKE_BUILD_TYPE=RelWithDebInfo -DTRAV_SANITIZE=ON -DTRAV_TEST_DIRS= \
     -DTRAV_BUILD_BENCHMARKS=OFF -DTRAV_INSTALL_TEST=OFF -DTRAV_SLOW_TESTS=OFF -DTRAV_TEST_PROCESS_PER_EXECUTABLE=ON
   export TSAN_OPTIONS="halt_on_error=1:second_deadlock_stack=1:suppressions=$ROOT/tests/tsan.supp"
   # The threaded code: the cost layer's snapshots under concurrent publish and solve, planners on threads, and

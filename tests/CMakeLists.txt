@@ -40,22 +40,24 @@ function(trav_add_test name)
   endif()
 endfunction()
 
-# The ThreadSanitizer job names its folders itself (TRAV_TEST_DIRS, nothing appended): the threaded suites,
-# not the ones that run LibTorch's OpenMP threads (not instrumented: TSan cannot see their barriers).
-set(TRAV_TEST_DIRS "core;curves;io;drive;eval;plugin;planners;demos;consumer;benchmarks" CACHE STRING
-  "Test folders to build")
-if(NOT TRAV_TSAN)
+# TRAV_TEST_DIRS: the test folders to build; empty (the default) builds every folder of the configured modules.
+# CI names its own (scripts/test.sh): the ThreadSanitizer job the threaded suites only (the other learning
+# suites run LibTorch's OpenMP threads, which TSan cannot see), the Release job the suites ASan does not run.
+set(TRAV_TEST_DIRS "" CACHE STRING "Test folders to build (empty: all that the configured modules have)")
+set(trav_test_dirs ${TRAV_TEST_DIRS})
+if(NOT trav_test_dirs)
+  set(trav_test_dirs core curves io drive eval plugin planners demos cli consumer benchmarks)
   if(TRAV_BUILD_PERCEPTION)
-    list(APPEND TRAV_TEST_DIRS sim bev labels dataset)
+    list(APPEND trav_test_dirs sim bev labels dataset)
   endif()
   if(TARGET trav_learning)
-    list(APPEND TRAV_TEST_DIRS learning)
+    list(APPEND trav_test_dirs learning)
   endif()
   if(TARGET trav_online)
-    list(APPEND TRAV_TEST_DIRS online live)
+    list(APPEND trav_test_dirs online live)
   endif()
 endif()
-foreach(dir ${TRAV_TEST_DIRS})
+foreach(dir ${trav_test_dirs})
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${dir}/CMakeLists.txt)
     add_subdirectory(${dir})
   endif()

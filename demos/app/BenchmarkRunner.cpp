@@ -1,6 +1,7 @@
 #include "BenchmarkRunner.h"
 
 #include "CliSupport.h"
+#include "PlanningJob.h"
 
 #include "trav/core/Error.h"
 #include "trav/io/AtomicFile.h"
@@ -44,13 +45,6 @@ namespace trav::app
         std::string mapStem(const std::string &path)
         {
             return std::filesystem::path(path).stem().string();
-        }
-
-        ob::ScopedState<ob::SE2StateSpace> toState(const ob::StateSpacePtr &space, const curves::Pose2D &pose)
-        {
-            ob::ScopedState<ob::SE2StateSpace> state(space);
-            curves::setPose(state.get(), pose);  // the yaw wrapped into OMPL's [-pi, pi)
-            return state;
         }
 
         double median(std::vector<double> values)

@@ -16,15 +16,15 @@ namespace trav::app
 {
     namespace ob = ompl::base;
 
+    ob::ScopedState<ob::SE2StateSpace> toState(const ob::StateSpacePtr &space, const curves::Pose2D &pose)
+    {
+        ob::ScopedState<ob::SE2StateSpace> state(space);
+        curves::setPose(state.get(), pose);  // the yaw wrapped into OMPL's [-pi, pi)
+        return state;
+    }
+
     namespace
     {
-        ob::ScopedState<ob::SE2StateSpace> toState(const ob::StateSpacePtr &space, const curves::Pose2D &pose)
-        {
-            ob::ScopedState<ob::SE2StateSpace> state(space);
-            curves::setPose(state.get(), pose);  // the yaw wrapped into OMPL's [-pi, pi)
-            return state;
-        }
-
         std::string describe(const curves::Pose2D &pose)
         {
             std::ostringstream text;

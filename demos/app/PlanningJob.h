@@ -6,6 +6,9 @@
 #include "trav/curves/PlanarCurve.h"
 #include "trav/plugin/TraversabilitySetup.h"
 
+#include <ompl/base/ScopedState.h>
+#include <ompl/base/spaces/SE2StateSpace.h>
+
 #include <memory>
 #include <optional>
 #include <string>
@@ -13,6 +16,10 @@
 
 namespace trav::app
 {
+    /// \brief An SE(2) state of \p space at \p pose [m, m, rad], its yaw wrapped into OMPL's [-pi, pi).
+    ompl::base::ScopedState<ompl::base::SE2StateSpace> toState(const ompl::base::StateSpacePtr &space,
+                                                               const curves::Pose2D &pose);
+
     /// \brief What to plan.
     struct PlanRequest
     {

@@ -241,12 +241,12 @@ namespace trav::drive
         test::writeSmallDrive(dir);
         const Drive drive = Drive::open(dir.str());
         const Frame &frame = drive.frames()[0];
-        expectInputError([&] { drive.loadImage(frame, "front"); }, {dir.file("camera_front/a.png"), "missing image"});
+        expectInputError([&] { drive.loadImage(frame, "front"); }, {dir.file("camera_front/a.png"), "does not exist"});
         ASSERT_TRUE(cv::imwrite(dir.file("camera_front/a.png"), cv::Mat(5, 8, CV_8UC3, cv::Scalar(1, 2, 3))));
         expectInputError([&] { drive.loadImage(frame, "front"); },
                          {dir.file("camera_front/a.png"), "8 x 5", "'front' is 8 x 6"});
         test::writeText(dir.file("camera_front/a.png"), "not a png");
-        expectInputError([&] { drive.loadImage(frame, "front"); }, {dir.file("camera_front/a.png"), "not a readable image"});
+        expectInputError([&] { drive.loadImage(frame, "front"); }, {dir.file("camera_front/a.png"), "not a PNG"});
         expectInputError([&] { drive.loadImage(drive.frames()[1], "left"); },
                          {"frames.csv", "frame 'b'", "no image from camera 'left'"});
         expectInputError([&] { drive.loadImage(frame, "rear"); }, {"no camera 'rear'"});
@@ -259,7 +259,7 @@ namespace trav::drive
         const Drive drive = Drive::open(dir.str());
         const Frame &frame = drive.frames()[0];
         const std::string path = dir.file("gt/a.png");
-        expectInputError([&] { drive.loadGroundTruth(frame); }, {path, "missing"});
+        expectInputError([&] { drive.loadGroundTruth(frame); }, {path, "does not exist"});
         ASSERT_TRUE(cv::imwrite(path, cv::Mat(300, 200, CV_8UC1, cv::Scalar(128))));
         expectInputError([&] { drive.loadGroundTruth(frame); }, {path, "200 x 300", "300 x 300"});
         cv::Mat values(300, 300, CV_8UC1, cv::Scalar(128));

@@ -78,7 +78,7 @@ namespace trav::eval
                                                                {"short.json", "255"},
                                                                {"decreasing.json", "probability[1]"},
                                                                {"broken.json", "not JSON"},
-                                                               {"missing.json", "cannot be read"}};
+                                                               {"missing.json", "does not exist"}};
         for (const auto &[name, expected] : cases)
         {
             try

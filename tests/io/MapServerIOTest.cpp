@@ -149,7 +149,7 @@ namespace trav::io
     TEST(MapServerYaml, UnreadableOrMalformedFiles)
     {
         TempDir dir;
-        expectInputError([&] { loadMapServerYaml(dir.file("none.yaml")); }, {"none.yaml", "cannot open"});
+        expectInputError([&] { loadMapServerYaml(dir.file("none.yaml")); }, {"none.yaml", "does not exist"});
         writeText(dir.file("syntax.yaml"), "image: [unclosed\nresolution: 0.5\n");
         expectInputError([&] { loadMapServerYaml(dir.file("syntax.yaml")); }, {"syntax.yaml", "syntax error", "line"});
         writeText(dir.file("list.yaml"), "- a\n- b\n");
@@ -267,7 +267,7 @@ namespace trav::io
         expectInputError([&] { loadMapServerOccupancy(yaml); }, {"absent.pgm", yaml, "'image'", "does not exist"});
         writeText(dir.file("corrupt.png"), "this is not a PNG file");
         writeText(yaml, mapYaml({{"image", "corrupt.png"}}));
-        expectInputError([&] { loadMapServerOccupancy(yaml); }, {"corrupt.png", yaml, "unreadable"});
+        expectInputError([&] { loadMapServerOccupancy(yaml); }, {"corrupt.png", yaml, "not a PNG"});
         std::filesystem::create_directory(dir.file("folder.pgm"));
         writeText(yaml, mapYaml({{"image", "folder.pgm"}}));
         expectInputError([&] { loadMapServerOccupancy(yaml); }, {"folder.pgm", "not a regular file"});

@@ -93,7 +93,7 @@ namespace trav::io
                     EXPECT_NE(message.find(part), std::string::npos) << message << " lacks " << part;
             }
         }
-        expectInputError([&] { loadMovingAiMap(dir.file("absent.map")); }, {"absent.map", "cannot open"});
+        expectInputError([&] { loadMovingAiMap(dir.file("absent.map")); }, {"absent.map", "does not exist"});
     }
 
     TEST(MovingAiMap, BadOptionsAndGeometryAreRefused)

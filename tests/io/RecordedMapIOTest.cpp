@@ -201,7 +201,7 @@ namespace trav::io
         {
             RecordedFixture f;
             writeText(f.dir.file("rec_lethal.png"), "garbage");
-            expectInputError([&] { loadRecordedMap(f.yaml); }, {"rec_lethal.png", "'trav.lethal'", "unreadable"});
+            expectInputError([&] { loadRecordedMap(f.yaml); }, {"rec_lethal.png", "'trav.lethal'", "not a PNG"});
         }
         {
             RecordedFixture f;

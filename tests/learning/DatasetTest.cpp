@@ -102,7 +102,7 @@ namespace trav::learning
         cv::imwrite(dir + "/bev_rgb/000002.png", cv::Mat(16, 16, CV_8UC1, cv::Scalar(3)));
         cv::imwrite(dir + "/labels/000003.png", cv::Mat(16, 16, CV_8UC1, cv::Scalar(7)));
         const BevDataset data({dir}, config(16));
-        EXPECT_NE(messageOf(data, 1).find("labels/000001.png: missing"), std::string::npos) << messageOf(data, 1);
+        EXPECT_NE(messageOf(data, 1).find("labels/000001.png: file does not exist"), std::string::npos) << messageOf(data, 1);
         EXPECT_NE(messageOf(data, 2).find("bev_rgb/000002.png: must be 8-bit with 3 channel"), std::string::npos)
             << messageOf(data, 2);
         EXPECT_NE(messageOf(data, 3).find("labels/000003.png: value 7"), std::string::npos) << messageOf(data, 3);
