@@ -1,5 +1,7 @@
 #include "YamlReader.h"
 
+#include "../common/YamlFile.h"
+
 #include "trav/core/Error.h"
 #include "trav/core/InputLimits.h"
 
@@ -41,22 +43,7 @@ namespace trav::drive::detail
 
     YAML::Node loadYamlFile(const std::string &path)
     {
-        requireRegularFile(path, path);
-        try
-        {
-            return YAML::LoadFile(path);
-        }
-        catch (const YAML::BadFile &)
-        {
-            throw InputError(path + ": cannot open the file");
-        }
-        catch (const YAML::Exception &e)
-        {
-            std::ostringstream message;
-            message << path << ": YAML syntax error at line " << e.mark.line + 1 << ", column " << e.mark.column + 1
-                    << ": " << e.msg;
-            throw InputError(message.str());
-        }
+        return yaml_file::load(path, path);
     }
 
     YamlFields::YamlFields(YAML::Node node, std::string file, std::string prefix)

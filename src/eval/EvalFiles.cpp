@@ -1,5 +1,7 @@
 #include "EvalFiles.h"
 
+#include "../common/YamlFile.h"
+
 #include "trav/core/Error.h"
 #include "trav/core/InputLimits.h"
 #include "trav/io/ImageFile.h"
@@ -133,16 +135,7 @@ namespace trav::eval::detail
         std::error_code error;
         if (!fs::exists(path, error))
             return layout;
-        requireRegularFile(path, "'" + path + "'");
-        YAML::Node root;
-        try
-        {
-            root = YAML::LoadFile(path);
-        }
-        catch (const YAML::Exception &e)
-        {
-            throw InputError("'" + path + "': not valid YAML: " + e.what());
-        }
+        const YAML::Node root = yaml_file::load(path, "'" + path + "'");
         if (!root.IsMap())
             throw InputError("'" + path + "': not a YAML mapping");
         if (root["name"])

@@ -1,5 +1,7 @@
 #include "YamlFields.h"
 
+#include "../common/YamlFile.h"
+
 #include "trav/core/Error.h"
 #include "trav/core/InputLimits.h"
 
@@ -12,22 +14,7 @@ namespace trav::io::detail
 {
     YAML::Node loadYamlFile(const std::string &path, const std::string &what)
     {
-        requireRegularFile(path, what + " '" + path + "'");
-        try
-        {
-            return YAML::LoadFile(path);
-        }
-        catch (const YAML::BadFile &)
-        {
-            throw InputError(what + " '" + path + "': cannot open the file");
-        }
-        catch (const YAML::Exception &e)
-        {
-            std::ostringstream message;
-            message << what << " '" << path << "': YAML syntax error at line " << e.mark.line + 1 << ", column "
-                    << e.mark.column + 1 << ": " << e.msg;
-            throw InputError(message.str());
-        }
+        return yaml_file::load(path, what + " '" + path + "'");
     }
 
     YamlFields::YamlFields(YAML::Node node, std::string file, std::string prefix)

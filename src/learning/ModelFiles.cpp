@@ -6,6 +6,7 @@
 #include "AtomicWrite.h"
 #include "FileHash.h"
 #include "ModelFileParts.h"
+#include "../common/YamlFile.h"
 
 #include "trav/core/Error.h"
 
@@ -167,15 +168,7 @@ namespace trav::learning
         file = (fs::path(dir) / kModelConfigFile).string();
         if (!fs::is_regular_file(file))
             throw InputError(file + ": missing (not a trav model folder)");
-        YAML::Node root;
-        try
-        {
-            root = YAML::LoadFile(file);
-        }
-        catch (const YAML::Exception &e)
-        {
-            throw InputError(file + ": malformed YAML (" + e.what() + ")");
-        }
+        const YAML::Node root = yaml_file::load(file, file);
         if (!root.IsMap())
             throw InputError(file + ": not a YAML map");
         const auto found = modelField<std::string>(root, "format", file);

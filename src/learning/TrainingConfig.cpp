@@ -1,5 +1,7 @@
 #include "trav/learning/TrainingConfig.h"
 
+#include "../common/YamlFile.h"
+
 #include "trav/core/Error.h"
 #include "trav/core/InputLimits.h"
 
@@ -194,20 +196,7 @@ namespace trav::learning
 
     TrainingConfig loadTrainingConfig(const std::string &path)
     {
-        requireRegularFile(path, path + " (training config)");
-        YAML::Node root;
-        try
-        {
-            root = YAML::LoadFile(path);
-        }
-        catch (const YAML::BadFile &)
-        {
-            throw InputError(path + ": cannot read the training config");
-        }
-        catch (const YAML::Exception &e)
-        {
-            throw InputError(path + ": malformed YAML (" + e.what() + ")");
-        }
+        const YAML::Node root = yaml_file::load(path, path + " (training config)");
         if (!root.IsMap())
             throw InputError(path + ": a training config must be a YAML map");
         for (const auto &entry : root)

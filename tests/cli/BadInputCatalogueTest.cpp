@@ -124,6 +124,9 @@ namespace trav
         writeText(at("maps/maxval.yaml"), "image: maxval.pgm\nresolution: 0.05\norigin: [0, 0, 0]\nnegate: 0\n"
                                           "occupied_thresh: 0.65\nfree_thresh: 0.196\n");
         writeText(at("maps/maxval.pgm"), "P5 4 4 100\n" + std::string(16, '\x10'));
+        writeText(at("maps/twice.yaml"), "image: ok.pgm\nresolution: 0.05\nresolution: 5\norigin: [0, 0, 0]\n"
+                                         "negate: 0\noccupied_thresh: 0.65\nfree_thresh: 0.196\n");
+        writeText(at("maps/deep.yaml"), "image: ok.pgm\nresolution: 0.05\norigin: " + std::string(5000, '[') + "\n");
         writeText(at("maps/huge.map"), "type octile\nheight 100000\nwidth 100000\nmap\n...\n");
         writeText(at("maps/char.map"), "type octile\nheight 2\nwidth 3\nmap\n...\n.?.\n");
         writeText(at("maps/rows.map"), "type octile\nheight 3\nwidth 3\nmap\n...\n...\n");
@@ -141,6 +144,8 @@ namespace trav
         replaceIn(drive_rigid / "drive.yaml", "T_vehicle_lidar: [1, 0, 0,", "T_vehicle_lidar: [2, 0, 0,");
         const fs::path drive_fx = copyOf("drive", "drive_fx");
         replaceIn(drive_fx / "drive.yaml", "K: [400,", "K: [-400,");
+        const fs::path drive_twice = copyOf("drive", "drive_twice");
+        writeText(drive_twice / "drive.yaml", readText(drive_twice / "drive.yaml") + "pose_max_gap: 5\n");
         const fs::path drive_poses = copyOf("drive", "drive_poses");
         replaceIn(drive_poses / "poses.csv", "\n0.02,", "\nzero,");
         const fs::path drive_stamps = copyOf("drive", "drive_stamps");
@@ -184,6 +189,8 @@ namespace trav
         replaceIn(root / "config_epochs.yaml", "epochs: 1,", "epochs: -3,");
         writeText(at("config_key.yaml"), readText(root / "tiny.yaml") + "trainng: {epochs: 2}\n");
         writeText(at("config_syntax.yaml"), "network: {backbone: resnet18\n");
+        writeText(at("config_twice.yaml"), readText(root / "tiny.yaml"));
+        replaceIn(root / "config_twice.yaml", "seed: 3}", "seed: 3, epochs: 40}");
         writeText(at("config_backbone.yaml"), readText(root / "tiny.yaml"));
         replaceIn(root / "config_backbone.yaml", "resnet18", "resnet7");
         writeText(at("pred_size/traversability/000001.png"), "");
@@ -204,6 +211,8 @@ namespace trav
             {"plan --map " + at("maps/thresholds.yaml") + query, "thresh"},
             {"plan --map " + at("maps/syntax.yaml") + query, "syntax.yaml"},
             {"plan --map " + at("maps/maxval.yaml") + query, "maxval"},
+            {"plan --map " + at("maps/twice.yaml") + query, "'resolution' is given twice"},
+            {"plan --map " + at("maps/deep.yaml") + query, "kMaxNestingDepth"},
             {"plan --map " + at("maps/huge.map") + query, "100000 x 100000"},
             {"plan --map " + at("maps/char.map") + query, "'?'"},
             {"plan --map " + at("maps/rows.map") + query, "height"},
@@ -234,6 +243,7 @@ namespace trav
             {"bev --drive " + drive_format.string(), "trav-drive/9"},
             {"bev --drive " + drive_rigid.string(), "T_vehicle_lidar"},
             {"bev --drive " + drive_fx.string(), "K"},
+            {"bev --drive " + drive_twice.string(), "'pose_max_gap' is given twice"},
             {"bev --drive " + drive_poses.string(), "poses.csv"},
             {"bev --drive " + drive_stamps.string(), "poses.csv"},
             {"bev --drive " + drive_frames.string(), "frames.csv"},
@@ -253,6 +263,7 @@ namespace trav
             {"train --data " + data + " --config " + at("config_key.yaml"), "trainng"},
             {"train --data " + data + " --config " + at("config_syntax.yaml"), "config_syntax.yaml"},
             {"train --data " + data + " --config " + at("config_backbone.yaml"), "resnet7"},
+            {"train --data " + data + " --config " + at("config_twice.yaml"), "'training.epochs' is given twice"},
             {"train --data " + data + " --config " + at("tiny.yaml") + " --device tpu", "tpu"},
             // trav run: the model, the bank, the calibration, the mapping, the options.
             {"run --drive " + drive + " --model " + at("no_model"), "no_model"},

@@ -7,4 +7,5 @@ trav_add_test(trav_io_tests
     MovingAiIOTest.cpp
     CostmapExportTest.cpp
     BundledMapsTest.cpp
-  LIBS trav::io opencv_core opencv_imgcodecs)
+    InputFilesTest.cpp
+  LIBS trav::io opencv_core opencv_imgcodecs ${TRAV_YAML_TARGET})

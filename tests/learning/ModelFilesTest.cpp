@@ -185,7 +185,7 @@ namespace trav::learning
         writeAll(yaml, "format: trav-model/1\nbackbone: resnet18\n");
         EXPECT_NE(errorOf([&] { readModelConfig(dir); }).find("missing field"), std::string::npos);
         writeAll(yaml, "format: [unclosed\n");
-        EXPECT_NE(errorOf([&] { readModelConfig(dir); }).find("malformed"), std::string::npos);
+        EXPECT_NE(errorOf([&] { readModelConfig(dir); }).find("YAML syntax error"), std::string::npos);
         fs::remove(yaml);
         EXPECT_NE(errorOf([&] { readModelConfig(dir); }).find("missing"), std::string::npos);
         fs::remove_all(dir);

@@ -35,6 +35,12 @@ namespace trav
         /// Points of one LiDAR sweep: 10^7 (a 128-beam sensor gives ~2.6 x 10^5 a sweep); ~400 MiB as
         /// PCL's raw cloud plus trav's copy.
         inline constexpr std::int64_t kMaxPointsPerSweep = 10'000'000;
+        /// Bytes of a text file trav parses whole (YAML, JSON): 64 MiB; trav's own are kilobytes.
+        inline constexpr std::int64_t kMaxTextFileBytes = std::int64_t{64} << 20;
+        /// Nesting of collections in a YAML or JSON file: the parsers recurse per level.
+        inline constexpr int kMaxNestingDepth = 64;
+        /// Nodes of a YAML document with its aliases expanded ("billion laughs" stays small on disk).
+        inline constexpr std::int64_t kMaxYamlNodes = 1'000'000;
     }  // namespace limits
 
     /// \brief Throws InputError naming \p what unless \p path is an existing regular file (not a folder, a
