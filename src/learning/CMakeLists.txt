@@ -2,7 +2,8 @@
 # L2-normalised per-pixel features, the three losses (eq. 5-11), hierarchical K-means prototypes, the BEV
 # dataset reader, the trainer and the saved model, and the two baselines of Table I (autoencoder, V-STRONG with
 # SLIC region masks). Depends on LibTorch, OpenCV (core, imgproc, imgcodecs, ximgproc: SLIC),
-# yaml-cpp (private: config and model files) and trav/core/Error.h (header only) — nothing else of trav,
+# yaml-cpp (private: config and model files) and the header-only trav/core/Error.h, trav/core/InputLimits.h and
+# src/common/YamlFile.h — nothing else of trav,
 # so that it builds on its own against any LibTorch (Debian's 1.13 CPU, a 2.x CUDA one on a GPU machine):
 #   cmake -S src/learning -B build-learning-alone && cmake --build build-learning-alone
 cmake_minimum_required(VERSION 3.16)
