@@ -1,6 +1,7 @@
 #include "CliSupport.h"
 
 #include "trav/core/Error.h"
+#include "trav/io/StagedFolder.h"
 #include "trav/planners/PlannerRegistry.h"
 
 #include <unistd.h>
@@ -70,6 +71,13 @@ namespace trav::app
             return "";
         return "threads: must be in [0, " + std::to_string(kMaxThreads) + "] (0: LibTorch's default), got " +
                std::to_string(threads);
+    }
+
+    void requireCompletePredictions(const std::string &folder, const std::string &what)
+    {
+        std::error_code error;
+        if (std::filesystem::exists(std::filesystem::path(folder) / "run.json", error))
+            io::requireCompleteFolder(folder, what);
     }
 
     void createDirectories(const std::string &path)

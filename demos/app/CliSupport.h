@@ -52,6 +52,10 @@ namespace trav::app
     /// \brief Empty when `threads` lies in [0, kMaxThreads] (0: LibTorch's default), else what is wrong.
     std::string threadsProblem(int threads);
 
+    /// \brief \throws InputError naming `what` and `folder` unless it is a prediction folder that can be read:
+    /// trav's own (with run.json) must hold io::kCompletionMarker; another tool's (no run.json) is read as it is.
+    void requireCompletePredictions(const std::string &folder, const std::string &what);
+
     /// \brief Creates a folder (and its parents). \throws InputError when that fails.
     void createDirectories(const std::string &path);
     /// \brief \throws InputError naming `path` when it exists and is not an empty folder (commands never write into

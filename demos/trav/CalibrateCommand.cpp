@@ -5,6 +5,7 @@
 
 #include "trav/core/Error.h"
 #include "trav/io/ImageFile.h"
+#include "trav/io/StagedFolder.h"
 #include "trav/eval/Calibration.h"
 #include "trav/eval/PredictionImage.h"
 #include "trav/eval/Reliability.h"
@@ -34,6 +35,8 @@ namespace trav::app
 
         int runCalibrate(const CalibrateOptions &cli)
         {
+            io::requireCompleteFolder(cli.data, "--data");
+            requireCompletePredictions(cli.prediction, "--pred");
             const fs::path labels_dir = fs::path(cli.data) / "labels";
             const fs::path prediction_dir = fs::path(cli.prediction) / "traversability";
             for (const fs::path &dir : {labels_dir, prediction_dir})

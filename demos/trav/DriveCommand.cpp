@@ -35,6 +35,7 @@ namespace trav::app
         int runDrive(DriveCli cli)
         {
             cli.options.scenario = sim::parseScenario(cli.scenario);
+            io::requireCompleteFolder(cli.options.model, "--model");
             cli.options.mode = online::parsePrototypeMode(cli.prototypes);
             cli.options.start_at_seeded_point = !cli.start_at_route_origin;
             if (!cli.goal.empty())

@@ -87,6 +87,7 @@ namespace trav::app
                 };
             }
 #endif
+            requireCompletePredictions(cli.prediction, "--pred");
             const std::string out =
                 cli.out.empty() ? (std::filesystem::path(cli.prediction) / "eval").string() : cli.out;
             std::optional<ProgressBar> bar;

@@ -30,6 +30,8 @@ namespace trav::app
         command->add_option("--threads", options->threads, "LibTorch CPU threads (0: its default)")->capture_default_str();
         command->callback([options, &run] {
             run = [options] {
+                io::requireCompleteFolder(options->data, "--data");
+                io::requireCompleteFolder(options->model, "--model");
                 io::StagedFolder out(options->out);
                 OfflinePredictionOptions staged = *options;
                 staged.out = out.path();

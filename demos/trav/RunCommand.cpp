@@ -24,6 +24,7 @@ namespace trav::app
 
         int runLive(RunCli cli)
         {
+            io::requireCompleteFolder(cli.options.model, "--model");
             cli.options.mode = online::parsePrototypeMode(cli.prototypes);
             if (!cli.plan.empty())
             {

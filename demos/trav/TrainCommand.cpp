@@ -54,12 +54,17 @@ namespace trav::app
         int runTrain(const TrainCommandOptions &cli)
         {
             const learning::TrainingConfig config = learning::loadTrainingConfig(cli.config);
-            // A new model folder appears complete or not at all; --resume continues in the (complete) folder.
+            for (const std::string &data : cli.data)
+                io::requireCompleteFolder(data, "--data");
+            // A new model folder appears complete or not at all. --resume continues in place: the folder is
+            // marked incomplete until the resumed training ends (a resume accepts an unmarked folder).
             std::optional<io::StagedFolder> staged;
             if (!cli.resume)
                 staged.emplace(cli.out);
             const std::string out = staged ? staged->path() : cli.out;
             learning::Trainer trainer(config, cli.data, out, cli.device);
+            if (cli.resume)
+                io::markIncomplete(cli.out);
             std::unique_ptr<ProgressBar> bar;
             const learning::TrainingResult result = trainer.run(cli.resume, [&](const learning::TrainingProgress &p) {
                 if (!bar)  // the first report says how many steps this run has left
@@ -77,6 +82,8 @@ namespace trav::app
             const auto finish = [&] {
                 if (staged)
                     staged->commit();
+                else
+                    io::markComplete(cli.out);
                 return kExitSuccess;
             };
             if (config.method == learning::TrainingMethod::SchmidAutoencoder)

@@ -4,6 +4,7 @@
 #include "trav/bev/BevPipeline.h"
 #include "trav/core/Error.h"
 #include "trav/io/AtomicFile.h"
+#include "trav/io/StagedFolder.h"
 #include "trav/labels/LabelGrid.h"
 
 #include <nlohmann/json.hpp>
@@ -24,8 +25,8 @@ namespace trav::dataset
         constexpr const char *kIndexHeader =
             "stem,stamp,has_pose,observed_cells,traversable_cells,non_traversable_cells,conflicting_cells";
         /// The files and folders a dataset consists of (what `overwrite` removes); preview.png is the CLI's.
-        const char *const kDatasetEntries[] = {"bev_rgb", "bev_geom",     "labels",
-                                               "index.csv", "dataset.json", "preview.png"};
+        const char *const kDatasetEntries[] = {"bev_rgb",      "bev_geom",    "labels",           "index.csv",
+                                               "dataset.json", "preview.png", io::kCompletionMarker};
 
         double millisecondsSince(std::chrono::steady_clock::time_point start)
         {

@@ -1,6 +1,7 @@
 #include "trav/io/StagedFolder.h"
 
 #include "trav/core/Error.h"
+#include "trav/io/AtomicFile.h"
 
 #include <cerrno>
 #include <signal.h>
@@ -48,6 +49,33 @@ namespace trav::io
         }
     }  // namespace
 
+    void markComplete(const std::string &folder)
+    {
+        writeTextFileAtomically((fs::path(folder) / kCompletionMarker).string(), "written completely by trav\n");
+    }
+
+    void markIncomplete(const std::string &folder)
+    {
+        std::error_code error;
+        fs::remove(fs::path(folder) / kCompletionMarker, error);
+        if (error)
+            throw InputError(folder + ": cannot remove its completion marker " + kCompletionMarker + ": " +
+                             error.message());
+    }
+
+    void requireCompleteFolder(const std::string &folder, const std::string &what)
+    {
+        std::error_code error;
+        if (!fs::exists(folder, error))
+            throw InputError(what + " '" + folder + "': no such folder");
+        if (!fs::is_directory(folder, error))
+            throw InputError(what + " '" + folder + "': not a folder");
+        if (!fs::is_regular_file(fs::path(folder) / kCompletionMarker, error))
+            throw InputError(what + " '" + folder + "': incomplete: it holds no " + kCompletionMarker +
+                             " (the command that wrote it was interrupted, or it was made by an older trav or by "
+                             "hand; write it again)");
+    }
+
     StagedFolder::StagedFolder(std::string target, bool replace_existing)
       : target_(std::move(target)), replace_existing_(replace_existing)
     {
@@ -91,6 +119,7 @@ namespace trav::io
     {
         if (committed_)
             return;
+        markComplete(staging_);
         std::error_code error;
         fs::path aside;
         if (fs::exists(target_, error))

@@ -179,6 +179,12 @@ namespace trav
         writePngHeaderOnly(data_label / "labels/000001.png", 20000, 20000);
         const fs::path model_yaml = copyOf("model", "model_yaml");
         writeText(model_yaml / "model.yaml", "format: trav-model/1\nnetwork: [\n");
+        const fs::path data_unmarked = copyOf("data", "data_unmarked");
+        fs::remove(data_unmarked / "trav.complete");
+        const fs::path model_unmarked = copyOf("model", "model_unmarked");
+        fs::remove(model_unmarked / "trav.complete");
+        writeText(at("pred_unmarked/run.json"), "{\"method\": \"trav-adaptive\"}");
+        writePngHeaderOnly(root / "pred_unmarked/traversability/000001.png", 300, 300);
         const fs::path model_weights = copyOf("model", "model_weights");
         fs::resize_file(model_weights / "weights.pt", 64);
         writeText(at("bank_syntax.json"), "{\"format\": \"trav-prototypes/1\", \"prototypes\": [[1, 0");
@@ -258,6 +264,7 @@ namespace trav
             {"train --data " + at("no_data") + " --config " + at("tiny.yaml"), "no_data"},
             {"train --data " + data_index.string() + " --config " + at("tiny.yaml"), "index.csv"},
             {"train --data " + data_label.string() + " --config " + at("tiny.yaml"), "20000 x 20000"},
+            {"train --data " + data_unmarked.string() + " --config " + at("tiny.yaml"), "incomplete"},
             {"train --data " + data + " --config " + at("no_config.yaml"), "no_config.yaml"},
             {"train --data " + data + " --config " + at("config_epochs.yaml"), "epochs"},
             {"train --data " + data + " --config " + at("config_key.yaml"), "trainng"},
@@ -268,6 +275,7 @@ namespace trav
             // trav run: the model, the bank, the calibration, the mapping, the options.
             {"run --drive " + drive + " --model " + at("no_model"), "no_model"},
             {"run --drive " + drive + " --model " + model_yaml.string(), "model.yaml"},
+            {"run --drive " + drive + " --model " + model_unmarked.string(), "incomplete"},
             {"run --drive " + drive + " --model " + model_weights.string(), "weights.pt"},
             {"run --drive " + drive + " --model " + model + " --bank " + at("bank_syntax.json"), "bank_syntax.json"},
             {"run --drive " + drive + " --model " + model + " --bank " + at("bank_dim.json"), "bank_dim.json"},
@@ -283,6 +291,9 @@ namespace trav
             {"predict --data " + data_index.string() + " --model " + model, "index.csv"},
             {"eval --drive " + drive + " --pred " + at("no_pred"), "no_pred"},
             {"eval --drive " + drive + " --pred " + at("pred_empty"), "pred_empty"},
+            {"eval --drive " + drive + " --pred " + at("pred_unmarked"), "incomplete"},
+            {"calibrate --data " + data + " --pred " + at("pred_unmarked"), "incomplete"},
+            {"predict --data " + data_unmarked.string() + " --model " + model, "incomplete"},
             {"eval --drive " + drive + " --pred " + at("pred_size"), "20000 x 20000"},
             {"eval --drive " + drive_gt.string() + " --pred " + at("pred_size"), "000001.png"},
             {"calibrate --data " + at("no_data") + " --pred " + at("pred_size"), "no_data"},

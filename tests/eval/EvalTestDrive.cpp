@@ -1,5 +1,7 @@
 #include "EvalTestDrive.h"
 
+#include "trav/io/StagedFolder.h"
+
 #include <opencv2/imgcodecs.hpp>
 
 #include <unistd.h>
@@ -33,6 +35,7 @@ namespace trav::eval::test
                                                     "0.1,lidar/000001.bin,\n"
                                                     "0.2,lidar/000002.bin,\n";
         std::ofstream(tiny.pred / "run.json") << R"({"drive": "tiny", "method": "toy", "frames": 1})";
+        std::ofstream(tiny.pred / io::kCompletionMarker) << "written completely by trav\n";  // as trav run leaves it
 
         cv::Mat gt0(300, 300, CV_8UC1, cv::Scalar(128));
         gt0(cv::Rect(0, 0, 10, 10)).setTo(255);

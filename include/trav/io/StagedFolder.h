@@ -8,6 +8,22 @@
 
 namespace trav::io
 {
+    /// \brief The file StagedFolder::commit() writes into every folder it completes. Commands that read trav's
+    /// own outputs (datasets, models, prediction folders) require it: a folder without it was written by an
+    /// interrupted command, an older trav, or by hand.
+    inline constexpr const char *kCompletionMarker = "trav.complete";
+
+    /// \brief Writes the completion marker into \p folder (atomically): for a folder completed in place, as
+    /// `trav train --resume` does. \throws InputError naming the folder when it cannot.
+    void markComplete(const std::string &folder);
+
+    /// \brief Removes the completion marker of \p folder before it is changed in place.
+    void markIncomplete(const std::string &folder);
+
+    /// \brief Throws InputError naming \p what and \p folder unless \p folder is a folder that holds the
+    /// completion marker.
+    void requireCompleteFolder(const std::string &folder, const std::string &what);
+
     /// \brief A folder written all or nothing.
     ///
     /// The constructor checks the target (absent, an empty folder, or with `replace_existing` any folder) and
@@ -37,8 +53,8 @@ namespace trav::io
         {
             return target_;
         }
-        /// \brief Renames the staging folder onto the target. \throws InputError naming the target when it
-        /// cannot (the staging folder is then removed).
+        /// \brief Writes the completion marker into the staging folder and renames it onto the target.
+        /// \throws InputError naming the target when it cannot (the staging folder is then removed).
         void commit();
         bool committed() const
         {
