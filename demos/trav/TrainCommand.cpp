@@ -64,7 +64,10 @@ namespace trav::app
             const std::string out = staged ? staged->path() : cli.out;
             learning::Trainer trainer(config, cli.data, out, cli.device);
             if (cli.resume)
+            {
+                learning::requireResumable(cli.out, config);  // refused before the folder is touched
                 io::markIncomplete(cli.out);
+            }
             std::unique_ptr<ProgressBar> bar;
             const learning::TrainingResult result = trainer.run(cli.resume, [&](const learning::TrainingProgress &p) {
                 if (!bar)  // the first report says how many steps this run has left

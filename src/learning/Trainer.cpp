@@ -129,6 +129,38 @@ namespace trav::learning
         }
     }  // namespace
 
+    void requireResumable(const std::string &out_dir, const TrainingConfig &config)
+    {
+        const fs::path out(out_dir);
+        const std::string state_file = (out / kCheckpointDir / kStateFile).string();
+        if (!fs::is_regular_file(state_file))
+            throw InputError(state_file + ": missing: nothing to resume in " + out_dir);
+        const fs::path saved_file = out / "training.yaml";
+        if (!fs::is_regular_file(saved_file))
+            throw InputError(saved_file.string() + ": missing: cannot tell whether the config is the one of the run "
+                                                   "to resume");
+        // The same run may go on for more epochs; every other setting must be the saved one.
+        const TrainingConfig saved = loadTrainingConfig(saved_file.string());
+        TrainingConfig same_length = config;
+        same_length.epochs = saved.epochs;
+        std::istringstream in(toYaml(saved));
+        std::istringstream wanted(toYaml(same_length));
+        std::string saved_line;
+        std::string wanted_line;
+        while (true)
+        {
+            const bool more_saved = static_cast<bool>(std::getline(in, saved_line));
+            const bool more_wanted = static_cast<bool>(std::getline(wanted, wanted_line));
+            if (!more_saved && !more_wanted)
+                return;
+            if (more_saved != more_wanted || saved_line != wanted_line)
+                throw InputError(saved_file.string() + ": the run to resume was trained with another config ('" +
+                                 (more_saved ? saved_line : "") + "', now '" +
+                                 (more_wanted ? wanted_line : "") + "'); --resume continues the same run, only "
+                                 "training.epochs may grow");
+        }
+    }
+
     Trainer::Trainer(const TrainingConfig &config, const std::vector<std::string> &data_dirs, std::string out_dir,
                      const std::string &device)
         : config_(config), data_dirs_(data_dirs), out_dir_(std::move(out_dir)), device_(device)
@@ -205,9 +237,8 @@ namespace trav::learning
         std::vector<StepLog> log;
         if (resume)
         {
+            requireResumable(out_dir_, config_);
             const std::string state_file = (checkpoint / kStateFile).string();
-            if (!fs::is_regular_file(state_file))
-                throw InputError(state_file + ": missing: nothing to resume in " + out_dir_);
             const NetworkConfig saved = readModelConfig(checkpoint.string());
             if (!sameNetwork(saved, config_.network))
                 throw InputError(checkpoint.string() + ": the checkpoint's network differs from the config's; cannot resume");

@@ -185,6 +185,9 @@ namespace trav
         fs::remove(model_unmarked / "trav.complete");
         writeText(at("pred_unmarked/run.json"), "{\"method\": \"trav-adaptive\"}");
         writePngHeaderOnly(root / "pred_unmarked/traversability/000001.png", 300, 300);
+        const fs::path model_resume = copyOf("model", "model_resume");
+        writeText(at("config_rate.yaml"), readText(root / "tiny.yaml"));
+        replaceIn(root / "config_rate.yaml", "learning_rate: 1.0e-3", "learning_rate: 5.0e-3");
         const fs::path model_weights = copyOf("model", "model_weights");
         fs::resize_file(model_weights / "weights.pt", 64);
         writeText(at("bank_syntax.json"), "{\"format\": \"trav-prototypes/1\", \"prototypes\": [[1, 0");
@@ -272,6 +275,8 @@ namespace trav
             {"train --data " + data + " --config " + at("config_backbone.yaml"), "resnet7"},
             {"train --data " + data + " --config " + at("config_twice.yaml"), "'training.epochs' is given twice"},
             {"train --data " + data + " --config " + at("tiny.yaml") + " --device tpu", "tpu"},
+            {"train --data " + data + " --config " + at("config_rate.yaml") + " --resume --out " + model_resume.string(),
+             "learning_rate", false},
             // trav run: the model, the bank, the calibration, the mapping, the options.
             {"run --drive " + drive + " --model " + at("no_model"), "no_model"},
             {"run --drive " + drive + " --model " + model_yaml.string(), "model.yaml"},
@@ -320,6 +325,7 @@ namespace trav
                     << "trav " << arguments << " left " << entry.path();
             fs::remove_all(out);
         }
+        EXPECT_TRUE(fs::exists(model_resume / "trav.complete")) << "a refused --resume changed the model folder";
         EXPECT_GE(cases.size(), 60U);
     }
 }  // namespace trav

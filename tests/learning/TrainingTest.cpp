@@ -311,7 +311,18 @@ namespace trav::learning
         std::ifstream losses(fs::path(out) / "losses.csv");
         const auto rows = std::count(std::istreambuf_iterator<char>(losses), std::istreambuf_iterator<char>(), '\n');
         EXPECT_EQ(rows, 1 + second.steps);
-        // Another network cannot resume this checkpoint.
+        // Another config cannot resume this run (more epochs can): the message names the setting.
+        TrainingConfig other = config;
+        other.learning_rate *= 2.0;
+        try
+        {
+            Trainer(other, {data_dir}, out).run(true);
+            ADD_FAILURE() << "resumed with another learning rate";
+        }
+        catch (const InputError &e)
+        {
+            EXPECT_NE(std::string(e.what()).find("learning_rate"), std::string::npos) << e.what();
+        }
         config.network.feature_dim = 8;
         EXPECT_THROW(Trainer(config, {data_dir}, out).run(true), InputError);
         EXPECT_THROW(Trainer(config, {data_dir}, test::freshDir("resume_empty")).run(true), InputError);

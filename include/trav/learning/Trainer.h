@@ -93,4 +93,8 @@ namespace trav::learning
         std::vector<std::size_t> validation_frames_;
         std::vector<std::size_t> test_frames_;
     };
+    /// \brief Throws InputError naming the file unless `out_dir` holds a checkpoint to resume and the
+    /// training.yaml of the run that made it equals `config` (a resume continues the same run; the message
+    /// names the first setting that differs).
+    void requireResumable(const std::string &out_dir, const TrainingConfig &config);
 }  // namespace trav::learning
