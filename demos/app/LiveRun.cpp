@@ -185,6 +185,7 @@ namespace trav::app
     {
         throwIfInvalid(options, "trav run");
         const drive::Drive drive = drive::Drive::open(options.drive);
+        drive.requireFrameFiles();  // a broken frame fails the run before any work
         if (options.threads > 0)
             at::set_num_threads(options.threads);
         learning::InferenceOptions inference;

@@ -50,6 +50,7 @@ namespace trav::app
             if (cli.preview_frames == 0)
                 throw InputError("--preview-frames: must be >= 1");
             const drive::Drive drive = drive::Drive::open(cli.drive);
+            drive.requireFrameFiles();  // a broken frame fails the command before any work
             if (!cli.camera.empty() && !drive.spec().camera(cli.camera))
                 throw InputError("--camera: the drive has no camera '" + cli.camera + "'");
             if (cli.overwrite)

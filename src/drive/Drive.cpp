@@ -6,6 +6,7 @@
 #include "SweepFiles.h"
 
 #include "trav/core/Error.h"
+#include "trav/core/InputLimits.h"
 #include "trav/io/ImageFile.h"
 
 #include <opencv2/imgcodecs.hpp>
@@ -99,6 +100,44 @@ namespace trav::drive
     std::size_t Drive::sweepPointCount(const Frame &frame) const
     {
         return detail::sweepFilePointCount(pathOf(frame.lidar_file));
+    }
+
+    void Drive::requireFrameFiles() const
+    {
+        const auto requireImageOfSize = [](const std::string &path, int width, int height) {
+            requireImageWithinLimits(path, path);
+            const std::optional<ImageSize> size = imageSizeFromHeader(path);
+            if (size->width != width || size->height != height)
+                throw InputError(path + ": its header declares " + std::to_string(size->width) + " x " +
+                                 std::to_string(size->height) + " pixels, the image must be " + std::to_string(width) +
+                                 " x " + std::to_string(height));
+        };
+        for (const Frame &frame : frames_)
+        {
+            const std::size_t points = sweepPointCount(frame);
+            for (const auto &[camera_name, file] : frame.camera_files)
+                if (const CameraModel *camera = spec_.camera(camera_name))
+                    requireImageOfSize(pathOf(file), camera->width, camera->height);
+            std::error_code error;
+            if (spec_.gt)
+            {
+                const std::string gt = pathOf((fs::path(spec_.gt->folder) / (frame.stem + ".png")).string());
+                if (fs::exists(gt, error))
+                    requireImageOfSize(gt, kBevCells, kBevCells);
+            }
+            if (spec_.point_labels)
+            {
+                const std::string labels =
+                    pathOf((fs::path(spec_.point_labels->folder) / (frame.stem + ".label")).string());
+                if (!fs::exists(labels, error))
+                    continue;
+                const std::uintmax_t bytes = fs::file_size(labels, error);
+                if (error || bytes != 4 * static_cast<std::uintmax_t>(points))
+                    throw InputError(labels + ": " + std::to_string(bytes) + " bytes, but the sweep '" +
+                                     pathOf(frame.lidar_file) + "' has " + std::to_string(points) +
+                                     " points (4 bytes each)");
+            }
+        }
     }
 
     cv::Mat Drive::loadImage(const Frame &frame, const std::string &camera_name) const

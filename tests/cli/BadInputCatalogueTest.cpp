@@ -167,6 +167,8 @@ namespace trav
                                                          "WIDTH 1\nHEIGHT 1\nPOINTS 1\nDATA ascii\n1 2\n");
         const fs::path drive_huge_image = copyOf("drive", "drive_huge_image");
         writePngHeaderOnly(drive_huge_image / "camera_front/000001.png", 20000, 20000);
+        const fs::path drive_small_image = copyOf("drive", "drive_small_image");
+        writePngHeaderOnly(drive_small_image / "camera_front/000002.png", 32, 32);
         const fs::path drive_cut_image = copyOf("drive", "drive_cut_image");
         fs::resize_file(drive_cut_image / "camera_front/000001.png", 100);
         const fs::path drive_gt = copyOf("drive", "drive_gt");
@@ -262,6 +264,8 @@ namespace trav
             {"bev --drive " + drive_pcd_fields.string(), "'z'"},
             {"bev --drive " + drive_huge_image.string(), "20000 x 20000"},
             {"bev --drive " + drive_cut_image.string(), "000001.png"},
+            {"bev --drive " + drive_small_image.string(), "must be 640 x 400"},
+            {"run --drive " + drive_small_image.string() + " --model " + model, "must be 640 x 400"},
             {"bev --drive " + at("no_drive"), "no_drive"},
             // trav train: the dataset, the config, the device.
             {"train --data " + at("no_data") + " --config " + at("tiny.yaml"), "no_data"},

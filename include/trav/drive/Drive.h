@@ -73,6 +73,15 @@ namespace trav::drive
         /// is not a multiple of 16 bytes, a PCD whose data is shorter than its header says).
         PointCloud loadSweep(const Frame &frame) const;
 
+        /// \brief Checks every frame's files without decoding them, so that a command fails before it starts
+        /// work, not at the frame that is broken: each sweep as sweepPointCount() does (present, size or
+        /// header, declared points against the data), each camera image's header (a PNG / JPEG / TIFF / BMP /
+        /// netpbm of the camera's width x height, within limits::kMaxImagePixels), each ground-truth image
+        /// present in gt/ (kBevCells x kBevCells) and each point-label file present (4 bytes per point of its
+        /// sweep).
+        /// \throws InputError naming the first bad file.
+        void requireFrameFiles() const;
+
         /// \brief The number of points in the frame's sweep file, finite or not, from its size (.bin) or
         /// header (.pcd). \throws InputError like loadSweep().
         std::size_t sweepPointCount(const Frame &frame) const;
