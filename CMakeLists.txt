@@ -20,6 +20,7 @@ option(TRAV_BUILD_LEARNING "Build trav::learning and trav::online (the network, 
 option(TRAV_SLOW_TESTS "Build the minutes-long end-to-end tests (training on a generated drive)" ON)
 option(TRAV_SANITIZE "Build with ASan + UBSan" OFF)
 option(TRAV_TSAN "Build with ThreadSanitizer" OFF)
+option(TRAV_BUILD_FUZZERS "Build the libFuzzer harnesses of tests/fuzz (clang; scripts/fuzz.sh)" OFF)
 option(TRAV_PRECOMPILE_HEADERS "Precompile LibTorch's headers for the targets that include them in most files" ON)
 
 include(GNUInstallDirs)

@@ -1,0 +1,31 @@
+# libFuzzer harnesses, one per loader (TRAV_BUILD_FUZZERS=ON, clang only: -fsanitize=fuzzer,address,undefined).
+# Built by scripts/fuzz.sh, which also runs them on the seed corpora in tests/fuzz/corpus/<harness>/.
+if(NOT TRAV_BUILD_FUZZERS)
+  return()
+endif()
+if(NOT CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
+  message(FATAL_ERROR "TRAV_BUILD_FUZZERS needs clang (libFuzzer): configure with -DCMAKE_CXX_COMPILER=clang++")
+endif()
+
+function(trav_add_fuzzer name source)
+  cmake_parse_arguments(ARG "" "" "LIBS;DEFINITIONS" ${ARGN})
+  add_executable(${name} ${source})
+  target_link_libraries(${name} PRIVATE ${ARG_LIBS})
+  target_compile_options(${name} PRIVATE -fsanitize=fuzzer)
+  target_link_options(${name} PRIVATE -fsanitize=fuzzer)
+  target_compile_definitions(${name} PRIVATE ${ARG_DEFINITIONS})
+endfunction()
+
+trav_add_fuzzer(trav_fuzz_map_yaml FuzzMapYaml.cpp LIBS trav::io)
+trav_add_fuzzer(trav_fuzz_map_image FuzzMapImage.cpp LIBS trav::io)
+trav_add_fuzzer(trav_fuzz_movingai_map FuzzMovingAiMap.cpp LIBS trav::io)
+trav_add_fuzzer(trav_fuzz_movingai_scen FuzzMovingAiScen.cpp LIBS trav::io)
+if(TARGET trav_drive)
+  foreach(file drive_yaml:drive.yaml frames_csv:frames.csv poses_csv:poses.csv pcd:lidar/000000.pcd
+               kitti_bin:lidar/000000.bin)
+    string(REPLACE ":" ";" parts ${file})
+    list(GET parts 0 short)
+    list(GET parts 1 path)
+    trav_add_fuzzer(trav_fuzz_${short} FuzzDriveFile.cpp LIBS trav_drive DEFINITIONS TRAV_FUZZ_DRIVE_FILE="${path}")
+  endforeach()
+endif()
