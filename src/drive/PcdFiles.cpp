@@ -39,6 +39,8 @@ namespace trav::drive::detail
             std::uintmax_t file_size = 0;    ///< [bytes]
         };
 
+        constexpr std::uintmax_t kMaxPointBytes = 1 << 16;  ///< one point's fields [bytes]; real sweeps use < 64
+
         [[noreturn]] void failCorrupt(const std::string &path, const std::string &why)
         {
             throw InputError(path + ": corrupt PCD sweep: " + why);
@@ -153,6 +155,8 @@ namespace trav::drive::detail
                 const std::uintmax_t count = std::stoul(header.counts[i]);
                 point_bytes += std::stoul(header.sizes[i]) * count;
                 values += count;
+                if (point_bytes > kMaxPointBytes)
+                    failCorrupt(path, "its fields make a point of more than " + std::to_string(kMaxPointBytes) + " bytes");
             }
             const std::uintmax_t points = *header.points;
             const std::uintmax_t body = header.file_size > header.data_offset ? header.file_size - header.data_offset : 0;
@@ -193,6 +197,11 @@ namespace trav::drive::detail
             checkFieldDescriptions(path, header);
             if (!header.width)
                 failCorrupt(path, "no WIDTH in its header");
+            const auto limit = static_cast<std::size_t>(limits::kMaxPointsPerSweep);
+            for (const auto &[name, value] : {std::pair{"WIDTH", *header.width}, std::pair{"HEIGHT", header.height}})
+                if (value > limit)  // each within the limit, so that their product cannot overflow
+                    failCorrupt(path, std::string(name) + " " + std::to_string(value) + " is more than the limit of " +
+                                          std::to_string(limit) + " points (limits::kMaxPointsPerSweep)");
             const std::size_t points = *header.width * header.height;
             if (header.points && *header.points != points)
                 failCorrupt(path, "POINTS " + std::to_string(*header.points) + " is not WIDTH x HEIGHT = " +

@@ -233,6 +233,15 @@ namespace trav::drive
         expectInputError([&] { drive.loadSweep(drive.frames()[0]); }, {path, "differ in length"});
         test::writeText(path, "FIELDS x y z\nSIZE 4 4 4\nTYPE F F F\nWIDTH 2\nPOINTS 3\nDATA ascii\n1 2 3\n");
         expectInputError([&] { drive.sweepPointCount(drive.frames()[0]); }, {path, "POINTS 3"});
+        // Headers that promise more than the file holds or the limits allow: refused before PCL allocates.
+        test::writeText(path, "FIELDS x y z\nSIZE 4 4 4\nTYPE F F F\nWIDTH 100000000\nPOINTS 100000000\nDATA binary\n1234");
+        expectInputError([&] { drive.loadSweep(drive.frames()[0]); }, {path, "kMaxPointsPerSweep"});
+        test::writeText(path, "FIELDS x y z\nSIZE 4 4 4\nTYPE F F F\nWIDTH 4294967296\nHEIGHT 4294967296\nDATA binary\n");
+        expectInputError([&] { drive.loadSweep(drive.frames()[0]); }, {path, "WIDTH 4294967296"});  // 2^64: no wrap to 0
+        test::writeText(path, "FIELDS x y z\nSIZE 4 4 4\nTYPE F F F\nWIDTH 1000\nDATA binary\n" + std::string(100, '\0'));
+        expectInputError([&] { drive.loadSweep(drive.frames()[0]); }, {path, "12000 bytes of binary data", "holds 100"});
+        test::writeText(path, "FIELDS x y z\nSIZE 4 4 4\nTYPE F F F\nCOUNT 1 1 x\nWIDTH 1\nDATA ascii\n1 2 3\n");
+        expectInputError([&] { drive.loadSweep(drive.frames()[0]); }, {path, "COUNT 'x'"});
     }
 
     TEST(DriveErrors, ImagesOfTheWrongSizeOrMissing)

@@ -259,7 +259,9 @@ namespace trav
         if (size->width <= 0 || size->height <= 0)
             throw InputError(what + ": its header declares an empty image (" + std::to_string(size->width) + " x " +
                              std::to_string(size->height) + " pixels)");
-        if (size->width * size->height > limits::kMaxImagePixels)
+        // Each side first, so that the product cannot overflow (a netpbm header may declare 18 digits).
+        if (size->width > limits::kMaxImagePixels || size->height > limits::kMaxImagePixels ||
+            size->width * size->height > limits::kMaxImagePixels)
             throw InputError(what + ": its header declares " + std::to_string(size->width) + " x " +
                              std::to_string(size->height) + " pixels, more than the limit of " +
                              std::to_string(limits::kMaxImagePixels) + " pixels (limits::kMaxImagePixels)");
