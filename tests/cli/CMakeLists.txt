@@ -1,5 +1,7 @@
 # The bad-input catalogue: needs the whole command line (perception and learning).
-if(NOT TRAV_BUILD_DEMOS OR NOT TARGET trav_online OR NOT TARGET trav_dataset)
+# Not in the sanitizer builds: ~100 trav processes cost 220-350 s under ASan (second only to trav_cli_tests) and
+# passed clean there twice (2026-12-21); the loaders it feeds are fuzzed and unit-tested under ASan+UBSan.
+if(NOT TRAV_BUILD_DEMOS OR NOT TARGET trav_online OR NOT TARGET trav_dataset OR TRAV_SANITIZE OR TRAV_TSAN)
   return()
 endif()
 trav_add_test(trav_bad_input_catalogue_tests WHOLE SECONDS 120
