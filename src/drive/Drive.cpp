@@ -105,11 +105,10 @@ namespace trav::drive
     void Drive::requireFrameFiles() const
     {
         const auto requireImageOfSize = [](const std::string &path, int width, int height) {
-            requireImageWithinLimits(path, path);
-            const std::optional<ImageSize> size = imageSizeFromHeader(path);
-            if (size->width != width || size->height != height)
-                throw InputError(path + ": its header declares " + std::to_string(size->width) + " x " +
-                                 std::to_string(size->height) + " pixels, the image must be " + std::to_string(width) +
+            const ImageSize size = requireImageWithinLimits(path, path);
+            if (size.width != width || size.height != height)
+                throw InputError(path + ": its header declares " + std::to_string(size.width) + " x " +
+                                 std::to_string(size.height) + " pixels, the image must be " + std::to_string(width) +
                                  " x " + std::to_string(height));
         };
         for (const Frame &frame : frames_)

@@ -247,9 +247,9 @@ namespace trav
     }
 
     /// \brief Throws InputError naming \p what unless \p path is a regular file holding a PNG, JPEG, TIFF, BMP
-    /// or netpbm image whose header declares a positive size of at most limits::kMaxImagePixels pixels. Call
-    /// it before decoding: a 440 KB PNG can declare 20000 x 20000 pixels.
-    inline void requireImageWithinLimits(const std::string &path, const std::string &what)
+    /// or netpbm image whose header declares a positive size of at most limits::kMaxImagePixels pixels, and
+    /// returns that size. Call it before decoding: a 440 KB PNG can declare 20000 x 20000 pixels.
+    inline ImageSize requireImageWithinLimits(const std::string &path, const std::string &what)
     {
         requireRegularFile(path, what);
         const std::optional<ImageSize> size = imageSizeFromHeader(path);
@@ -265,5 +265,6 @@ namespace trav
             throw InputError(what + ": its header declares " + std::to_string(size->width) + " x " +
                              std::to_string(size->height) + " pixels, more than the limit of " +
                              std::to_string(limits::kMaxImagePixels) + " pixels (limits::kMaxImagePixels)");
+        return *size;
     }
 }  // namespace trav
