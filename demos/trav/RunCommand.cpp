@@ -84,6 +84,9 @@ namespace trav::app
             ->capture_default_str();
         command->add_option("--momentum", cli->options.layer.prototypes.momentum, "momentum of a prototype's update")
             ->capture_default_str();
+        command->add_option("--min-support", cli->options.layer.prototypes.min_support,
+                            "wheel samples a new prototype needs before it counts in T (adaptive; 1 = the paper)")
+            ->capture_default_str();
         command->add_option("--wheel-margin", cli->options.layer.wheel_sample_margin,
                             "wheel cells feed the queue only where the BEV is observed this far all around [m]")
             ->capture_default_str();

@@ -9,6 +9,7 @@
 #include <ATen/Parallel.h>
 #include <nlohmann/json.hpp>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <fstream>
@@ -103,6 +104,8 @@ namespace trav::online
             return "momentum: must be in [0, 1) (got " + std::to_string(momentum) + ")";
         if (capacity < 1)
             return "capacity: must be >= 1 (got " + std::to_string(capacity) + ")";
+        if (min_support < 1)
+            return "min_support: must be >= 1 (got " + std::to_string(min_support) + ")";
         return {};
     }
 
@@ -115,6 +118,17 @@ namespace trav::online
     }
 
     PrototypeBank::PrototypeBank(const at::Tensor &prototypes, const PrototypeBankOptions &options)
+        : PrototypeBank(prototypes,
+                        std::vector<std::int64_t>(prototypes.defined() && prototypes.dim() == 2
+                                                      ? static_cast<std::size_t>(prototypes.size(0))
+                                                      : 0,
+                                                  std::max<std::int64_t>(1, options.min_support)),
+                        options)
+    {
+    }
+
+    PrototypeBank::PrototypeBank(const at::Tensor &prototypes, const std::vector<std::int64_t> &counts,
+                                 const PrototypeBankOptions &options)
         : PrototypeBank(prototypes.defined() && prototypes.dim() == 2 ? static_cast<int>(prototypes.size(1)) : 0,
                         options)
     {
@@ -122,6 +136,9 @@ namespace trav::online
         if (rows.size(0) < 1 || rows.size(0) > options.capacity)
             throw InputError("prototype bank: " + std::to_string(rows.size(0)) + " prototypes, need 1 .. capacity (" +
                              std::to_string(options.capacity) + ")");
+        if (counts.size() != static_cast<std::size_t>(rows.size(0)))
+            throw InputError("prototype bank: " + std::to_string(counts.size()) + " counts for " +
+                             std::to_string(rows.size(0)) + " prototypes");
         std::vector<float> row(static_cast<std::size_t>(dimension_));
         for (std::int64_t k = 0; k < rows.size(0); ++k)
         {
@@ -129,7 +146,11 @@ namespace trav::online
             row.assign(source, source + dimension_);
             if (!normaliseInPlace(row.data(), dimension_))
                 throw InputError("prototype bank: prototype " + std::to_string(k) + " is not finite or is zero");
-            add(row.data(), 1);
+            const std::int64_t count = counts[static_cast<std::size_t>(k)];
+            if (count < 1)
+                throw InputError("prototype bank: prototype " + std::to_string(k) + " has count " +
+                                 std::to_string(count) + " (must be >= 1)");
+            add(row.data(), count);
         }
     }
 
@@ -250,18 +271,46 @@ namespace trav::online
         return update;
     }
 
+    bool PrototypeBank::isSupported(std::size_t index) const
+    {
+        return options_.mode == PrototypeMode::Fixed || counts_[index] >= options_.min_support;
+    }
+
+    std::size_t PrototypeBank::supportedCount() const
+    {
+        std::size_t supported = 0;
+        for (std::size_t k = 0; k < size(); ++k)
+            supported += isSupported(k) ? 1 : 0;
+        return supported;
+    }
+
+    std::vector<float> PrototypeBank::supportedRows() const
+    {
+        std::vector<float> rows;
+        rows.reserve(values_.size());
+        for (std::size_t k = 0; k < size(); ++k)
+            if (isSupported(k))
+                rows.insert(rows.end(), prototype(k), prototype(k) + dimension_);
+        return rows;
+    }
+
     at::Tensor PrototypeBank::similarity(const at::Tensor &features) const
     {
         if (!features.defined() || features.dim() != 2 || features.size(1) != dimension_)
             throw InputError("prototype bank: similarity needs [N, " + std::to_string(dimension_) + "] features");
-        if (empty())
-            throw InputError("prototype bank: no prototype yet (nothing has been driven over)");
+        const std::vector<float> rows = supportedRows();
+        if (rows.empty())
+            throw InputError(empty() ? "prototype bank: no prototype yet (nothing has been driven over)"
+                                     : "prototype bank: no prototype has min_support (" +
+                                           std::to_string(options_.min_support) + ") samples yet");
         if (features.device().is_cpu() && detail::hasVectorSimilarityKernel())
-            return similarityOnCpu(features);
-        return detail::similarityByMatrixProduct(features, prototypes());
+            return similarityOnCpu(features, rows);
+        const auto k = static_cast<std::int64_t>(rows.size()) / dimension_;
+        return detail::similarityByMatrixProduct(
+            features, at::from_blob(const_cast<float *>(rows.data()), {k, dimension_}, at::kFloat).clone());
     }
 
-    at::Tensor PrototypeBank::similarityOnCpu(const at::Tensor &features) const
+    at::Tensor PrototypeBank::similarityOnCpu(const at::Tensor &features, const std::vector<float> &rows) const
     {
         // The features stay where they are (a [D, H, W] network output viewed as [N, D] is read in place) and
         // the [N, K] products never exist (docs/BENCHMARKS.md: faster than the BLAS path for 90,000 x 16 x 100).
@@ -270,9 +319,10 @@ namespace trav::online
                                        values.stride(1)};
         at::Tensor best = at::empty({view.pixels}, values.options());
         float *out = best.data_ptr<float>();
+        const int k = static_cast<int>(rows.size() / static_cast<std::size_t>(dimension_));
         constexpr std::int64_t kPixelsPerTask = 4096;
         at::parallel_for(0, view.pixels, kPixelsPerTask, [&](std::int64_t first, std::int64_t last) {
-            detail::maxCosineSimilarity(view, first, last, values_.data(), static_cast<int>(size()), out + first);
+            detail::maxCosineSimilarity(view, first, last, rows.data(), k, out + first);
         });
         return features.scalar_type() == at::kFloat ? best : best.to(features.scalar_type());
     }
@@ -292,7 +342,8 @@ namespace trav::online
         json["options"] = {{"mode", toString(options_.mode)},
                            {"new_prototype_similarity", options_.new_prototype_similarity},
                            {"momentum", options_.momentum},
-                           {"capacity", options_.capacity}};
+                           {"capacity", options_.capacity},
+                           {"min_support", options_.min_support}};
         json["counts"] = counts_;
         nlohmann::json rows = nlohmann::json::array();
         for (std::size_t k = 0; k < size(); ++k)
@@ -349,6 +400,7 @@ namespace trav::online
                 options.new_prototype_similarity = stored.at("new_prototype_similarity").get<double>();
                 options.momentum = stored.at("momentum").get<double>();
                 options.capacity = stored.at("capacity").get<int>();
+                options.min_support = stored.value("min_support", PrototypeBankOptions{}.min_support);  // older banks: none
                 if (const std::string problem = options.validate(); !problem.empty())
                     throw InputError(path + ": options." + problem);
             }
@@ -369,10 +421,10 @@ namespace trav::online
             }
             const at::Tensor tensor =
                 at::from_blob(values.data(), {static_cast<std::int64_t>(rows.size()), dimension}, at::kFloat).clone();
-            PrototypeBank bank(tensor, options);
-            for (std::size_t k = 0; k < counts.size(); ++k)
-                bank.counts_[k] = std::max<std::int64_t>(1, counts[k]);
-            return bank;
+            std::vector<std::int64_t> stored_counts(counts.size());
+            std::transform(counts.begin(), counts.end(), stored_counts.begin(),
+                           [](std::int64_t count) { return std::max<std::int64_t>(1, count); });
+            return PrototypeBank(tensor, stored_counts, options);
         }
         catch (const nlohmann::json::exception &e)
         {

@@ -95,7 +95,12 @@ namespace trav::online
         const learning::KMeansResult clusters = learning::kmeans(all, k, learning::KMeansOptions{}, generator);
         PrototypeBankOptions bank_options;
         bank_options.mode = PrototypeMode::Fixed;
-        TrainingSetPrototypes result{PrototypeBank(clusters.centroids, bank_options), std::nullopt, {}};
+        // Each prototype stands for its cluster's samples (what an adaptive run started from this bank sees).
+        const at::Tensor sizes = at::bincount(clusters.labels.to(at::kCPU, at::kLong).flatten(), {}, k).contiguous();
+        std::vector<std::int64_t> counts(sizes.data_ptr<std::int64_t>(), sizes.data_ptr<std::int64_t>() + k);
+        for (std::int64_t &count : counts)
+            count = std::max<std::int64_t>(1, count);
+        TrainingSetPrototypes result{PrototypeBank(clusters.centroids, counts, bank_options), std::nullopt, {}};
 
         if (options.mapping_pixels_per_frame == 0)
             result.mapping_note = "no similarity mapping fitted (mapping_pixels_per_frame 0)";

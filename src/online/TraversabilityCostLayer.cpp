@@ -218,11 +218,12 @@ namespace trav::online
         result.prototypes = bank_.size();
         result.timings.prototypes_ms = millisecondsSince(stage);
 
-        // T: similarity to the queue, mapped to [0, 1]; unobserved cells 0 (and unknown in the map). With an empty
-        // queue nothing is known to be traversable yet: the cells stay unknown, not 0 (which would be lethal).
+        // T: similarity to the queue, mapped to [0, 1]; unobserved cells 0 (and unknown in the map). Until a
+        // prototype has its support nothing is known to be traversable: the cells stay unknown, not 0 (lethal).
         stage = Clock::now();
         result.traversability = cv::Mat::zeros(image.observed.size(), CV_32F);
-        if (!bank_.empty())
+        const bool knows_terrain = bank_.hasSupportedPrototype();
+        if (knows_terrain)
         {
             const at::Tensor similarity = bank_.similarity(pixels).to(at::kCPU, at::kFloat).contiguous();
             const float *s = similarity.data_ptr<float>();
@@ -240,8 +241,8 @@ namespace trav::online
             }
         }
         else
-            result.notes.push_back("no prototype yet: observed cells are unknown (sure obstacles excepted) until the "
-                                   "wheels touch observed ground");
+            result.notes.push_back("no supported prototype yet: observed cells are unknown (sure obstacles excepted) "
+                                   "until the wheels have touched enough observed ground");
         result.timings.traversability_ms = millisecondsSince(stage);
 
         // Sure obstacles of this frame win over similarity (only with a pose: the detector accumulates its
@@ -257,7 +258,7 @@ namespace trav::online
             obstacles.copyTo(result.lethal);
             result.traversability.setTo(0.0F, result.lethal);
         }
-        result.known = bank_.empty() ? result.lethal.clone() : (result.observed | result.lethal);
+        result.known = !knows_terrain ? result.lethal.clone() : (result.observed | result.lethal);
 
         stage = Clock::now();
         if (frame.T_odom_vehicle && publish_)

@@ -195,6 +195,61 @@ namespace trav::online
             EXPECT_NEAR(s[2].item<float>(), 0.0, 1e-6);   // (0, -1): 0 with (1, 0)
         }
 
+        TEST(PrototypeBank, ACandidateCountsInTheSimilarityOnlyOnceItHasMinSupportSamples)
+        {
+            PrototypeBankOptions options;
+            options.min_support = 3;
+            PrototypeBank bank(2, options);
+            bank.observe(at::cat({planar(0.0), planar(0.0)}));
+            EXPECT_EQ(bank.size(), 1u);
+            EXPECT_FALSE(bank.hasSupportedPrototype());  // 2 of 3 samples: the bank knows nothing yet
+            try
+            {
+                bank.similarity(planar(0.0));
+                ADD_FAILURE() << "a bank of candidates answered";
+            }
+            catch (const InputError &e)
+            {
+                EXPECT_NE(std::string(e.what()).find("min_support"), std::string::npos) << e.what();
+            }
+            bank.observe(planar(0.0));
+            EXPECT_EQ(bank.supportedCount(), 1u);
+            bank.observe(at::cat({planar(M_PI), planar(M_PI)}));  // an odd pair opens a candidate, counted 2
+            ASSERT_EQ(bank.size(), 2u);
+            EXPECT_EQ(bank.supportedCount(), 1u);
+            EXPECT_NEAR(bank.similarity(planar(M_PI))[0].item<float>(), -1.0, 1e-6);  // only (1, 0) speaks
+            bank.observe(planar(M_PI));
+            EXPECT_EQ(bank.supportedCount(), 2u);
+            EXPECT_NEAR(bank.similarity(planar(M_PI))[0].item<float>(), 1.0, 1e-6);
+        }
+
+        TEST(PrototypeBank, GivenAndFixedPrototypesCountAtOnceAndSavedCountsAreKept)
+        {
+            PrototypeBankOptions options;
+            options.min_support = 50;
+            const PrototypeBank given(at::cat({planar(0.0), planar(1.5)}), options);
+            EXPECT_EQ(given.supportedCount(), 2u);
+            EXPECT_EQ(given.counts(), (std::vector<std::int64_t>{50, 50}));
+            const PrototypeBank weighed(at::cat({planar(0.0), planar(1.5)}), {80, 3}, options);
+            EXPECT_EQ(weighed.supportedCount(), 1u);
+            EXPECT_NEAR(weighed.similarity(planar(1.5))[0].item<float>(), std::cos(1.5), 1e-6);
+            options.mode = PrototypeMode::Fixed;
+            EXPECT_EQ(PrototypeBank(at::cat({planar(0.0), planar(1.5)}), {80, 3}, options).supportedCount(), 2u);
+            EXPECT_THROW(PrototypeBank(planar(0.0), {0}, options), InputError);
+            EXPECT_THROW(PrototypeBank(planar(0.0), {1, 1}, options), InputError);
+            PrototypeBankOptions bad;
+            bad.min_support = 0;
+            EXPECT_NE(bad.validate().find("min_support"), std::string::npos);
+
+            const test::TempDir dir;
+            options.mode = PrototypeMode::Adaptive;
+            weighed.save(dir.file("bank.json"));
+            const PrototypeBank loaded = PrototypeBank::load(dir.file("bank.json"));
+            EXPECT_EQ(loaded.options().min_support, 50);
+            EXPECT_EQ(loaded.counts(), weighed.counts());
+            EXPECT_EQ(loaded.supportedCount(), 1u);
+        }
+
         /// max_k cos(f, v_k) in double precision, by definition (NaN for a non-finite feature, 0 for a zero one).
         std::vector<double> plainSimilarity(const at::Tensor &features, const at::Tensor &prototypes)
         {

@@ -37,6 +37,14 @@ namespace trav::online
         /// similar prototypes are merged first (their count-weighted mean, renormalised): the queue keeps
         /// the variety of the terrain seen rather than only the latest (see PrototypeBank::observe).
         int capacity = 100;
+        /// \brief Samples a prototype must have absorbed before it counts in similarity() [samples], >= 1
+        /// (1 = the paper's CRP, where one wheel sample opens a prototype that speaks at once). Until then it is
+        /// a candidate: it gathers samples like any prototype but changes no T, so a few odd wheel cells (a
+        /// bump, a mislabelled edge) cannot open a prototype that turns the terrain like them green. 50 is
+        /// about a third of the wheel samples of one frame at 10 Hz; chosen on validation drives
+        /// (docs/BENCHMARKS.md, "Prototypes need support"). Adaptive mode only: a fixed bank's prototypes were
+        /// chosen offline and all count.
+        std::int64_t min_support = 50;
         /// \brief Empty when valid, else what is wrong, naming the option.
         std::string validate() const;
     };
@@ -63,18 +71,23 @@ namespace trav::online
         /// \throws InputError for invalid options or dimension < 1.
         PrototypeBank(int dimension, const PrototypeBankOptions &options = {});
         /// \brief A bank holding `prototypes` [K, D] (rows normalised), e.g. K-means centres of the training
-        /// set's traversable features for Fixed mode. \throws InputError when the tensor is not 2-D with
-        /// 1 <= K <= capacity finite non-zero rows.
+        /// set's traversable features for Fixed mode; each starts with `min_support` samples, so all count at
+        /// once. \throws InputError when the tensor is not 2-D with 1 <= K <= capacity finite non-zero rows.
         PrototypeBank(const at::Tensor &prototypes, const PrototypeBankOptions &options);
+        /// \brief As above, with the samples each prototype stands for (e.g. its K-means cluster's size; a
+        /// saved bank's counts). \throws InputError also when `counts` has not K values >= 1.
+        PrototypeBank(const at::Tensor &prototypes, const std::vector<std::int64_t> &counts,
+                      const PrototypeBankOptions &options);
 
         /// \brief The CRP update with `samples` [N, D] (any device and float type), in row order.
         /// \throws InputError when the samples are not [N, D].
         PrototypeUpdate observe(const at::Tensor &samples);
 
-        /// \brief max_i cos(f, v_i) for every row of `features` [N, D] (normalised here), on the features'
-        /// device: [N] in [-1, 1]; NaN for a feature with a non-finite value, 0 for a zero one. Any strides:
-        /// on the CPU a network's [D, H, W] output is read in place through `map.reshape({D, -1}).t()`.
-        /// \throws InputError for a wrong shape or an empty bank.
+        /// \brief max_i cos(f, v_i) over the supported prototypes (see PrototypeBankOptions::min_support) for
+        /// every row of `features` [N, D] (normalised here), on the features' device: [N] in [-1, 1]; NaN for a
+        /// feature with a non-finite value, 0 for a zero one. Any strides: on the CPU a network's [D, H, W]
+        /// output is read in place through `map.reshape({D, -1}).t()`.
+        /// \throws InputError for a wrong shape or a bank without a supported prototype.
         at::Tensor similarity(const at::Tensor &features) const;
 
         /// \brief [K, D] float32 on the CPU, unit rows.
@@ -86,6 +99,14 @@ namespace trav::online
         bool empty() const
         {
             return counts_.empty();
+        }
+        /// \brief Prototypes that count in similarity(): all of a fixed bank, else those with at least
+        /// `min_support` samples.
+        std::size_t supportedCount() const;
+        /// \brief Whether similarity() has anything to compare with (else the bank knows nothing yet).
+        bool hasSupportedPrototype() const
+        {
+            return supportedCount() > 0;
         }
         int dimension() const
         {
@@ -118,7 +139,10 @@ namespace trav::online
         {
             return values_.data() + index * static_cast<std::size_t>(dimension_);
         }
-        at::Tensor similarityOnCpu(const at::Tensor &features) const;
+        bool isSupported(std::size_t index) const;
+        /// \brief The supported prototypes' rows, K' x D row-major (a copy only when some are candidates).
+        std::vector<float> supportedRows() const;
+        at::Tensor similarityOnCpu(const at::Tensor &features, const std::vector<float> &rows) const;
         static PrototypeBank loadFile(const std::string &path, const PrototypeBankOptions *override_options);
         void add(const float *unit_sample, std::int64_t count);
         void mergeClosestPair();
