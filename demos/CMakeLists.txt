@@ -36,6 +36,13 @@ if(TARGET trav_online)
     app/Reproduction.cpp)
   target_link_libraries(trav_app PUBLIC trav_online trav_learning trav_eval)
   target_compile_definitions(trav_app PUBLIC TRAV_HAVE_LEARNING)
+  # trav reproduce's full run trains with configs/cpu.yaml, built in (app/ResultsConfig.h.in): one file holds
+  # its values, and an installed trav needs no repository beside it.
+  set(TRAV_RESULTS_CONFIG ${PROJECT_SOURCE_DIR}/configs/cpu.yaml)
+  file(READ ${TRAV_RESULTS_CONFIG} TRAV_RESULTS_CONFIG_YAML)
+  set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${TRAV_RESULTS_CONFIG})
+  configure_file(app/ResultsConfig.h.in ${CMAKE_CURRENT_BINARY_DIR}/generated/ResultsConfig.h @ONLY)
+  target_include_directories(trav_app PRIVATE ${CMAKE_CURRENT_BINARY_DIR}/generated)
   target_sources(trav PRIVATE trav/TrainCommand.cpp trav/RunCommand.cpp trav/DriveCommand.cpp
     trav/PredictCommand.cpp trav/ReproduceCommand.cpp)
 endif()

@@ -743,6 +743,7 @@ namespace trav::app
         nlohmann::ordered_json json;
         json["format"] = "trav-closed-loop/1";
         json["scenario"] = sim::toString(options.scenario);
+        json["time_of_day"] = sim::toString(options.simulation.time_of_day);
         json["seed"] = options.seed;
         json["model"] = options.model;
         json["device"] = options.device;

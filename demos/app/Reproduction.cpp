@@ -5,6 +5,7 @@
 #include "LiveRun.h"
 #include "MapRendering.h"
 #include "OfflinePrediction.h"
+#include "ResultsConfig.h"
 
 #include "trav/core/Error.h"
 #include "trav/dataset/BevDataset.h"
@@ -47,38 +48,60 @@ namespace trav::app
         constexpr const char *kOurs = "ours (adaptive, LiDAR override)";
         constexpr const char *kOursNetwork = "ours (adaptive, network only)";
 
-        /// The sizes of a run: `quick` fits in CI, the full one in a few hours on the 2-core CPU.
+        /// The sizes of a run: `quick` fits in CI, the full one in about an hour on the 2-core CPU.
         struct Scale
         {
             int train_frames = 100;
             int test_frames = 60;
-            double lidar_rate_hz = 2.0;  ///< 2 Hz: ~2.5 m between sweeps, so few frames cover a long route
+            double lidar_rate_hz = sim::SimulationOptions{}.lidar_rate_hz;
             learning::TrainingConfig config;
+            std::string config_source;  ///< where the training config came from, for the report
         };
 
-        Scale scaleOf(bool quick)
+        /// The full run: `trav simulate`'s sensors (10 Hz, 64 beams) and the results config (configs/cpu.yaml
+        /// or `config_file`); `configs_dir`/results.yaml holds it as used (train_fraction 0.9).
+        Scale fullScale(const std::string &config_file, const fs::path &configs_dir)
+        {
+            Scale scale;
+            fs::create_directories(configs_dir);
+            const fs::path copy = configs_dir / "results.yaml";
+            if (config_file.empty())
+                io::writeTextFileAtomically(copy.string(), kResultsConfigYaml);
+            scale.config = learning::loadTrainingConfig(config_file.empty() ? copy.string() : config_file);
+            scale.config_source = config_file.empty() ? std::string(kResultsConfigSource) + " (built in)" : config_file;
+            scale.config.train_fraction = 0.9;  // the test drives are other worlds: nearly every training frame trains
+            if (std::string problem = scale.config.validate(); !problem.empty())
+                throw InputError("trav reproduce: " + scale.config_source + ": " + problem);
+            io::writeTextFileAtomically(copy.string(), learning::toYaml(scale.config));  // what every training used
+            return scale;
+        }
+
+        /// --quick: tiny drives at 2 Hz (~2.5 m between sweeps, so few frames cover a route) and a tiny network.
+        Scale quickScale()
         {
             Scale scale;
             learning::TrainingConfig &c = scale.config;
             c.network.backbone = learning::Backbone::ResNet18;
             c.network.channels = learning::InputChannels::RgbAndGeometry;
-            c.network.feature_dim = quick ? 8 : 16;
-            c.network.base_width = quick ? 4 : 8;
+            c.network.feature_dim = 8;
+            c.network.base_width = 4;
             c.loss.negative_prototypes = 8;
-            c.loss.cluster_counts = quick ? std::vector<int>{4, 8} : std::vector<int>{4, 8, 16};
-            c.loss.queue_capacity = quick ? 512 : 2048;
+            c.loss.cluster_counts = {4, 8};
+            c.loss.queue_capacity = 512;
             c.loss.kmeans_iterations = 10;
-            c.loss.recluster_every_steps = quick ? 2 : 10;
-            c.loss.pixels_per_class = quick ? 64 : 256;
-            c.loss.warmup_epochs = quick ? 1 : 4;
-            c.epochs = quick ? 2 : 8;
-            c.batch_size = quick ? 2 : 4;
+            c.loss.recluster_every_steps = 2;
+            c.loss.pixels_per_class = 64;
+            c.loss.warmup_epochs = 1;
+            c.epochs = 2;
+            c.batch_size = 2;
             c.learning_rate = 2e-3;
-            c.max_steps_per_epoch = quick ? 4 : 25;
+            c.max_steps_per_epoch = 4;
             c.train_fraction = 0.9;  // the test drives are other worlds: nearly every training frame trains
             c.seed = 1;
-            scale.train_frames = quick ? 10 : 100;
-            scale.test_frames = quick ? 6 : 60;
+            scale.train_frames = 10;
+            scale.test_frames = 6;
+            scale.lidar_rate_hz = 2.0;
+            scale.config_source = "the built-in tiny config of --quick";
             return scale;
         }
 
@@ -101,7 +124,8 @@ namespace trav::app
         public:
             /// \param root where the files go (a staging folder); options.out is the name the report shows.
             Reproduction(const ReproductionOptions &options, const ReproductionProgress &progress, fs::path root)
-                : options_(options), progress_(progress), root_(std::move(root)), scale_(scaleOf(options.quick))
+                : options_(options), progress_(progress), root_(std::move(root)),
+                  scale_(options.quick ? quickScale() : fullScale(options.config, root_ / "configs"))
             {
             }
 
@@ -425,7 +449,9 @@ namespace trav::app
                << "` on " << date << " in " << number(seconds / 60.0) << " min. The method paper's section IV on the\n"
                << "project's simulated drives: training worlds seed " << options_.train_seed << ", test worlds seed "
                << options_.test_seed << " (never trained or tuned on); " << scale_.train_frames << " training and "
-               << scale_.test_frames << " test sweeps per scenario at " << scale_.lidar_rate_hz << " Hz.\n"
+               << scale_.test_frames << " test sweeps per scenario at " << scale_.lidar_rate_hz << " Hz; every network "
+               << "trained with " << scale_.config_source
+               << (options_.quick ? "" : " with train_fraction 0.9 (as used: `configs/results.yaml`)") << ".\n"
                << (options_.quick ? "**--quick: tiny drives and networks; the numbers show that the pipeline runs, "
                                     "not how good the methods are.**\n"
                                   : "")
@@ -485,6 +511,7 @@ namespace trav::app
             const nlohmann::json report = {{"format", "trav-reproduction/1"}, {"quick", options_.quick},
                                            {"complete", complete},
                                            {"train_seed", options_.train_seed}, {"test_seed", options_.test_seed},
+                                           {"training_config", scale_.config_source},
                                            {"seconds", seconds},              {"rows", rows},
                                            {"commands", commands_}};
             io::writeTextFileAtomically((root_ / "report.json").string(), report.dump(2) + "\n");
@@ -497,6 +524,8 @@ namespace trav::app
             return "out: required";
         if (scenarios.empty())
             return "scenarios: at least one";
+        if (quick && !config.empty())
+            return "config: --quick trains with its own tiny config; give a config to the full run only";
         if (train_seed == test_seed)
             return "test_seed: must differ from train_seed (" + std::to_string(train_seed) + "): never test on training worlds";
         if (std::string problem = threadsProblem(threads); !problem.empty())

@@ -29,6 +29,10 @@ namespace trav::app
         std::string out;  ///< output folder (created; must be empty or absent)
         /// \brief Small drives and networks, same code path: minutes (CI); off: the full run (hours on 2 cores).
         bool quick = false;
+        /// \brief The training config (YAML) of the full run for ours, both baselines and the ablations; empty:
+        /// configs/cpu.yaml as built in. Its train_fraction is replaced by 0.9 (the test drives are other
+        /// worlds, so nearly every training frame trains). Not with `quick`, which has its own tiny one.
+        std::string config;
         std::vector<sim::Scenario> scenarios = {sim::Scenario::Paved, sim::Scenario::MountainRoad,
                                                 sim::Scenario::OffroadSummer, sim::Scenario::OffroadWinter};
         unsigned train_seed = 1;   ///< the training worlds

@@ -19,6 +19,7 @@ namespace trav::app
         {
             ClosedLoopOptions options;
             std::string scenario = sim::toString(ClosedLoopOptions{}.scenario);
+            std::string time_of_day = sim::toString(sim::SimulationOptions{}.time_of_day);
             std::string goal;
             std::string prototypes = "adaptive";
             bool start_at_route_origin = false;
@@ -35,6 +36,7 @@ namespace trav::app
         int runDrive(DriveCli cli)
         {
             cli.options.scenario = sim::parseScenario(cli.scenario);
+            cli.options.simulation.time_of_day = sim::parseTimeOfDay(cli.time_of_day);
             io::requireCompleteFolder(cli.options.model, "--model");
             cli.options.mode = online::parsePrototypeMode(cli.prototypes);
             cli.options.start_at_seeded_point = !cli.start_at_route_origin;
@@ -86,6 +88,9 @@ namespace trav::app
         command->add_option("--scenario", cli->scenario, "world to generate, one of: " + scenarioNames())
             ->capture_default_str();
         command->add_option("--seed", o.seed, "world, start point and sensor noise seed")->capture_default_str();
+        command->add_option("--time-of-day", cli->time_of_day,
+                            "day (the scenario's light), dusk (low orange sun) or night (moonlight and headlights)")
+            ->capture_default_str();
         command->add_option("--model", o.model, "model folder (trav train --out)")->required();
         command->add_option("--out", o.out, "output folder (must not exist or be empty)")->required();
         command->add_option("--goal", cli->goal,

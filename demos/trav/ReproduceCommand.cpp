@@ -29,6 +29,8 @@ namespace trav::app
         command->add_option("--out", cli->options.out, "output folder (report.md, report.json, qualitative.png, ...)")
             ->required();
         command->add_flag("--quick", cli->options.quick, "tiny drives and networks (minutes; same code path)");
+        command->add_option("--config", cli->options.config,
+                            "training config of the full run (default: configs/cpu.yaml, built in)");
         command->add_option("--scenario", cli->scenarios,
                             "scenarios of Table I (repeat; default: paved, mountain-road, offroad-summer, offroad-winter)");
         command->add_option("--train-seed", cli->options.train_seed, "seed of the training worlds")->capture_default_str();

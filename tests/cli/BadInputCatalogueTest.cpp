@@ -293,6 +293,7 @@ namespace trav
             {"run --drive " + drive + " --model " + model + " --alpha 1.5", "1.5"},
             {"run --drive " + drive + " --model " + model + " --momentum -0.5", "momentum"},
             {"run --drive " + drive + " --model " + model + " --capacity 0", "capacity"},
+            {"run --drive " + drive + " --model " + model + " --min-support 0", "min_support"},
             {"run --drive " + drive + " --model " + model + " --prototypes both", "both"},
             {"run --drive " + drive_huge_image.string() + " --model " + model, "20000 x 20000"},
             // trav predict, eval, calibrate: datasets, models and prediction folders.
@@ -310,9 +311,12 @@ namespace trav
             // trav drive, reproduce.
             {"drive --model " + at("no_model"), "no_model"},
             {"drive --model " + model + " --scenario moon", "moon"},
+            {"drive --model " + model + " --time-of-day noon", "noon"},
             {"drive --model " + model + " --goal 10,nan", "--goal"},
             {"drive --model " + model + " --frames-per-second 0", "frames"},
             {"reproduce --scenario moon", "moon"},
+            {"reproduce --quick --config " + model + "/training.yaml", "config"},
+            {"reproduce --config " + at("no_config.yaml"), "no_config.yaml"},
         };
 
         const std::string out = at("out");
