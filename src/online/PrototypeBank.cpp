@@ -298,19 +298,24 @@ namespace trav::online
     {
         if (!features.defined() || features.dim() != 2 || features.size(1) != dimension_)
             throw InputError("prototype bank: similarity needs [N, " + std::to_string(dimension_) + "] features");
-        const std::vector<float> rows = supportedRows();
-        if (rows.empty())
+        const std::size_t supported = supportedCount();
+        if (supported == 0)
             throw InputError(empty() ? "prototype bank: no prototype yet (nothing has been driven over)"
                                      : "prototype bank: no prototype has min_support (" +
                                            std::to_string(options_.min_support) + ") samples yet");
+        // The rows are read in place unless some prototypes are still candidates.
+        std::vector<float> without_candidates;
+        if (supported != size())
+            without_candidates = supportedRows();
+        const float *rows = supported == size() ? values_.data() : without_candidates.data();
+        const auto k = static_cast<std::int64_t>(supported);
         if (features.device().is_cpu() && detail::hasVectorSimilarityKernel())
-            return similarityOnCpu(features, rows);
-        const auto k = static_cast<std::int64_t>(rows.size()) / dimension_;
+            return similarityOnCpu(features, rows, static_cast<int>(k));
         return detail::similarityByMatrixProduct(
-            features, at::from_blob(const_cast<float *>(rows.data()), {k, dimension_}, at::kFloat).clone());
+            features, at::from_blob(const_cast<float *>(rows), {k, dimension_}, at::kFloat).clone());
     }
 
-    at::Tensor PrototypeBank::similarityOnCpu(const at::Tensor &features, const std::vector<float> &rows) const
+    at::Tensor PrototypeBank::similarityOnCpu(const at::Tensor &features, const float *rows, int count) const
     {
         // The features stay where they are (a [D, H, W] network output viewed as [N, D] is read in place) and
         // the [N, K] products never exist (docs/BENCHMARKS.md: faster than the BLAS path for 90,000 x 16 x 100).
@@ -319,10 +324,9 @@ namespace trav::online
                                        values.stride(1)};
         at::Tensor best = at::empty({view.pixels}, values.options());
         float *out = best.data_ptr<float>();
-        const int k = static_cast<int>(rows.size() / static_cast<std::size_t>(dimension_));
         constexpr std::int64_t kPixelsPerTask = 4096;
         at::parallel_for(0, view.pixels, kPixelsPerTask, [&](std::int64_t first, std::int64_t last) {
-            detail::maxCosineSimilarity(view, first, last, rows.data(), k, out + first);
+            detail::maxCosineSimilarity(view, first, last, rows, count, out + first);
         });
         return features.scalar_type() == at::kFloat ? best : best.to(features.scalar_type());
     }

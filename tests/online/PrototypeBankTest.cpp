@@ -242,7 +242,6 @@ namespace trav::online
             EXPECT_NE(bad.validate().find("min_support"), std::string::npos);
 
             const test::TempDir dir;
-            options.mode = PrototypeMode::Adaptive;
             weighed.save(dir.file("bank.json"));
             const PrototypeBank loaded = PrototypeBank::load(dir.file("bank.json"));
             EXPECT_EQ(loaded.options().min_support, 50);

@@ -140,9 +140,11 @@ namespace trav::online
             return values_.data() + index * static_cast<std::size_t>(dimension_);
         }
         bool isSupported(std::size_t index) const;
-        /// \brief The supported prototypes' rows, K' x D row-major (a copy only when some are candidates).
+        /// \brief The supported prototypes' rows, K' x D row-major (similarity() copies them only when some
+        /// prototypes are candidates).
         std::vector<float> supportedRows() const;
-        at::Tensor similarityOnCpu(const at::Tensor &features, const std::vector<float> &rows) const;
+        /// \brief similarity() on the CPU against `count` unit rows (count x D, row-major).
+        at::Tensor similarityOnCpu(const at::Tensor &features, const float *rows, int count) const;
         static PrototypeBank loadFile(const std::string &path, const PrototypeBankOptions *override_options);
         void add(const float *unit_sample, std::int64_t count);
         void mergeClosestPair();

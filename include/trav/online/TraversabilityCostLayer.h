@@ -103,7 +103,8 @@ namespace trav::online
         cv::Mat observed;        ///< CV_8UC1: 255 where the BEV observed the ground
         /// \brief CV_8UC1: 255 where T is defined, what the published map marks observed: every observed cell
         /// once the queue holds a supported prototype (PrototypeBankOptions::min_support); before that (the
-        /// vehicle has not yet driven on enough observed ground, so the layer knows no traversable terrain) only the sure obstacles, at T = 0, and the rest is unknown.
+        /// vehicle has not yet driven on enough observed ground, so the layer knows no traversable terrain)
+        /// only the sure obstacles, at T = 0, and the rest is unknown.
         cv::Mat known;
         cv::Mat lethal;          ///< CV_8UC1: 255 where a sure obstacle overrode T
         cv::Mat wheel_cells;     ///< CV_8UC1: 255 under the wheel tracks used this frame
