@@ -4,6 +4,7 @@ find_package(CLI11 REQUIRED)
 # Pieces the commands share (planning jobs, pictures, progress bars); not installed.
 add_library(trav_app STATIC
   app/CliSupport.cpp
+  app/LocalRanks.cpp
   app/PlanningJob.cpp
   app/MapRendering.cpp
   app/BenchmarkRunner.cpp

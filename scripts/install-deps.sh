@@ -6,7 +6,7 @@ set -euo pipefail
 PACKAGES=(
   build-essential cmake ninja-build pkg-config git
   libeigen3-dev libompl-dev libopencv-dev libyaml-cpp-dev nlohmann-json3-dev libcli11-dev
-  libpcl-dev liboctomap-dev libtorch-dev
+  libpcl-dev liboctomap-dev libtorch-dev libgloo-dev
   libgtest-dev libgmock-dev libbenchmark-dev
   libopenblas0-openmp
 )

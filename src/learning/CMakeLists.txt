@@ -46,6 +46,8 @@ add_library(trav_learning
   AutoencoderTraining.cpp
   ReconstructionNet.cpp
   RegionMasks.cpp
+  DistributedTraining.cpp
+  DataParallel.cpp
 )
 add_library(trav::learning ALIAS trav_learning)
 set_target_properties(trav_learning PROPERTIES EXPORT_NAME learning OUTPUT_NAME trav_learning)
@@ -64,6 +66,26 @@ if(TARGET trav_warnings)
 else()
   target_compile_options(trav_learning PRIVATE -Wall -Wextra -Wno-unused-parameter)
 endif()
+
+# Distributed training on c10d (DistributedTraining.h): LibTorch ships c10d's TCPStore and process groups, but
+# its ProcessGroupGloo.hpp needs Gloo's headers (Debian: libgloo-dev) and its own macro; NCCL needs a LibTorch
+# built with CUDA and NCCL's header. Without Gloo, `trav train` runs one process and says why it cannot do more.
+find_path(TRAV_GLOO_INCLUDE_DIR gloo/config.h HINTS ${TORCH_INCLUDE_DIRS})
+set(TRAV_DISTRIBUTED_DEFINITIONS "")
+if(TRAV_GLOO_INCLUDE_DIR)
+  list(APPEND TRAV_DISTRIBUTED_DEFINITIONS USE_C10D_GLOO TRAV_HAVE_C10D_GLOO)
+  target_include_directories(trav_learning PRIVATE ${TRAV_GLOO_INCLUDE_DIR})
+endif()
+if(TORCH_CUDA_LIBRARIES OR TARGET torch_cuda)
+  find_path(TRAV_NCCL_INCLUDE_DIR nccl.h HINTS ${TORCH_INCLUDE_DIRS} ENV CUDA_HOME PATH_SUFFIXES include)
+  if(TRAV_NCCL_INCLUDE_DIR)
+    list(APPEND TRAV_DISTRIBUTED_DEFINITIONS USE_C10D_NCCL TRAV_HAVE_C10D_NCCL)
+    target_include_directories(trav_learning PRIVATE ${TRAV_NCCL_INCLUDE_DIR})
+  endif()
+endif()
+message(STATUS "trav::learning distributed training backends: ${TRAV_DISTRIBUTED_DEFINITIONS}")
+set_source_files_properties(DistributedTraining.cpp PROPERTIES
+  COMPILE_DEFINITIONS "${TRAV_DISTRIBUTED_DEFINITIONS}" SKIP_PRECOMPILE_HEADERS ON)
 
 # Parsing LibTorch's headers is half of each file's compile time (13 of 25 s for TraversabilityNet.cpp):
 # parse them once for the target. -DTRAV_PRECOMPILE_HEADERS=OFF checks that every file includes what it uses.

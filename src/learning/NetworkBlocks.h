@@ -3,6 +3,7 @@
 /// \brief Private building blocks of TraversabilityNet: a convolution with batch normalisation that can be
 /// folded for inference, the ResNet BasicBlock, the encoder and the decoder.
 
+#include "trav/learning/DistributedTraining.h"
 #include "trav/learning/NetworkConfig.h"
 
 #include <torch/nn/module.h>
@@ -11,6 +12,7 @@
 #include <torch/nn/modules/conv.h>
 #include <torch/nn/pimpl.h>
 
+#include <memory>
 #include <vector>
 
 namespace trav::learning
@@ -23,8 +25,11 @@ namespace trav::learning
         at::Tensor forward(const at::Tensor &x);
         /// \brief w' = w gamma / sqrt(var + eps), b' = beta - mean gamma / sqrt(var + eps).
         void fuse();
+        /// \brief In training mode, batch statistics over every rank of `group` (null: this process's batch).
+        void synchroniseBatchNorm(std::shared_ptr<TrainingGroup> group);
 
     private:
+        std::shared_ptr<TrainingGroup> sync_group_;
         torch::nn::Conv2d conv_{nullptr};
         torch::nn::BatchNorm2d bn_{nullptr};
         at::Tensor fused_weight_;

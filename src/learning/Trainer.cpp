@@ -9,6 +9,7 @@
 #include "trav/learning/TraversabilityNet.h"
 
 #include "AtomicWrite.h"
+#include "DataParallel.h"
 #include "LossCurve.h"
 #include "TrainingSteps.h"
 #include "ValidationScore.h"
@@ -32,6 +33,7 @@
 #include <limits>
 #include <random>
 #include <sstream>
+#include <thread>
 
 namespace trav::learning
 {
@@ -121,6 +123,33 @@ namespace trav::learning
                 buffers[b.key()].copy_(b.value());
         }
 
+        /// The seed of one epoch position's augmentation (splitmix64 of seed, epoch and position).
+        std::uint64_t augmentationSeed(std::uint64_t seed, int epoch, std::size_t position)
+        {
+            std::uint64_t z = seed * 0x9E3779B97F4A7C15ull + static_cast<std::uint64_t>(epoch) * 0xBF58476D1CE4E5B9ull +
+                              static_cast<std::uint64_t>(position) * 0x94D049BB133111EBull;
+            z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ull;
+            z = (z ^ (z >> 27)) * 0x94D049BB133111EBull;
+            return z ^ (z >> 31);
+        }
+
+        /// FNV-1a over the bytes of every parameter and buffer, in the module's order.
+        std::uint64_t parameterFingerprint(torch::nn::Module &module)
+        {
+            std::uint64_t hash = 1469598103934665603ull;
+            const auto mix = [&](const at::Tensor &t) {
+                const at::Tensor bytes = t.detach().cpu().contiguous();
+                const auto *data = static_cast<const unsigned char *>(bytes.data_ptr());
+                for (std::size_t i = 0, n = static_cast<std::size_t>(bytes.nbytes()); i < n; ++i)
+                    hash = (hash ^ data[i]) * 1099511628211ull;
+            };
+            for (const at::Tensor &p : module.parameters())
+                mix(p);
+            for (const at::Tensor &b : module.buffers())
+                mix(b);
+            return hash;
+        }
+
         bool sameNetwork(const NetworkConfig &a, const NetworkConfig &b)
         {
             return a.backbone == b.backbone && a.channels == b.channels && a.feature_dim == b.feature_dim &&
@@ -162,11 +191,14 @@ namespace trav::learning
     }
 
     Trainer::Trainer(const TrainingConfig &config, const std::vector<std::string> &data_dirs, std::string out_dir,
-                     const std::string &device)
-        : config_(config), data_dirs_(data_dirs), out_dir_(std::move(out_dir)), device_(device)
+                     const std::string &device, std::shared_ptr<TrainingGroup> group)
+        : config_(config), data_dirs_(data_dirs), out_dir_(std::move(out_dir)), device_(device), group_(std::move(group))
     {
         throwIfInvalid(config_, "training config");
         selectDevice(device_, "training device");
+        if (group_ && config_.method == TrainingMethod::SchmidAutoencoder)
+            throw InputError("training: the schmid-autoencoder baseline trains in one process only (its loss is not "
+                             "the global batch's over ranks); run it without a distributed job");
         if (data_dirs_.empty())
             throw InputError("training: no BEV folder given");
         const BevDataset dataset(data_dirs_, config_.network);
@@ -205,8 +237,15 @@ namespace trav::learning
     {
         const auto started = std::chrono::steady_clock::now();
         const c10::Device device = selectDevice(device_, "training device");
+        TrainingGroup *const group = group_.get();
+        const int world = group != nullptr ? group->worldSize() : 1;
+        const int rank = group != nullptr ? group->rank() : 0;
+        const bool writes = rank == 0;  // rank 0 alone reads the checkpoint, validates and writes the folder
         if (config_.threads > 0)
             at::set_num_threads(config_.threads);
+        else if (group != nullptr && group->options().local_world_size > 1)
+            at::set_num_threads(static_cast<int>(std::max(
+                1u, std::thread::hardware_concurrency() / static_cast<unsigned>(group->options().local_world_size))));
         const BevDataset dataset(data_dirs_, config_.network);
         if (config_.method == TrainingMethod::SchmidAutoencoder)
             return trainAutoencoder(config_, dataset, train_frames_, out_dir_, device, resume, progress);
@@ -216,10 +255,13 @@ namespace trav::learning
         regions.iterations = config_.baseline.region_iterations;
         const fs::path out(out_dir_);
         const fs::path checkpoint = out / kCheckpointDir;
-        std::error_code error;
-        fs::create_directories(checkpoint, error);
-        if (error)
-            throw InputError(checkpoint.string() + ": cannot create (" + error.message() + ")");
+        if (writes)
+        {
+            std::error_code error;
+            fs::create_directories(checkpoint, error);
+            if (error)
+                throw InputError(checkpoint.string() + ": cannot create (" + error.message() + ")");
+        }
 
         // Deterministic initialisation: LibTorch's default generator draws the initial weights.
         at::manual_seed(config_.seed);
@@ -235,7 +277,7 @@ namespace trav::learning
         int improved_epoch = 0;
         int best_epoch = 0;
         std::vector<StepLog> log;
-        if (resume)
+        if (resume && writes)
         {
             requireResumable(out_dir_, config_);
             const std::string state_file = (checkpoint / kStateFile).string();
@@ -264,6 +306,23 @@ namespace trav::learning
             log.erase(std::remove_if(log.begin(), log.end(), [&](const StepLog &s) { return s.epoch >= first_epoch; }),
                       log.end());
         }
+        if (group != nullptr)
+        {
+            // Every rank starts from rank 0's weights, optimizer state and place in the run.
+            broadcastModule(*net, *group);
+            if (resume)
+                broadcastOptimizer(optimizer, *group);
+            const std::vector<double> place = broadcastValues(
+                {static_cast<double>(first_epoch), best_auroc, static_cast<double>(best_epoch),
+                 static_cast<double>(improved_epoch)},
+                *group);
+            first_epoch = static_cast<int>(place[0]);
+            best_auroc = place[1];
+            best_epoch = static_cast<int>(place[2]);
+            improved_epoch = static_cast<int>(place[3]);
+            if (group->options().sync_batch_norm)
+                net->synchroniseBatchNorm(group_);
+        }
         net->to(device);
         // The optimizer's state follows the parameters (after a resume it was loaded on the CPU).
         for (auto &state : optimizer.state())
@@ -274,10 +333,13 @@ namespace trav::learning
             if (adam.max_exp_avg_sq().defined())
                 adam.max_exp_avg_sq(adam.max_exp_avg_sq().to(device));
         }
-        writeTextAtomically((out / "training.yaml").string(), toYaml(config_));
+        if (writes)
+            writeTextAtomically((out / "training.yaml").string(), toYaml(config_));
 
-        const auto batches_per_epoch = static_cast<std::int64_t>(
-            (train_frames_.size() + static_cast<std::size_t>(config_.batch_size) - 1) / static_cast<std::size_t>(config_.batch_size));
+        const std::size_t epoch_frames = padToWorld(train_frames_, world).size();
+        const auto batches_per_epoch = static_cast<std::int64_t>(stepsPerEpoch(epoch_frames, world, config_.batch_size));
+        const std::size_t bucket_bytes =
+            group != nullptr ? static_cast<std::size_t>(group->options().bucket_mib * 1024.0 * 1024.0) : 0;
         const std::int64_t steps_per_epoch = config_.max_steps_per_epoch > 0
                                                  ? std::min<std::int64_t>(batches_per_epoch, config_.max_steps_per_epoch)
                                                  : batches_per_epoch;
@@ -306,17 +368,20 @@ namespace trav::learning
             at::Generator generator = at::detail::createCPUGenerator(config_.seed * 7919ull + static_cast<std::uint64_t>(epoch));
             std::vector<std::size_t> order = train_frames_;
             std::shuffle(order.begin(), order.end(), rng);
+            order = padToWorld(std::move(order), world);
             const LossConfig &terms = config_.loss;
             const double lambda = terms.use_contrast ? lossWeight(epoch, config_.loss.warmup_epochs) : 1.0;
             net->train();
             for (std::int64_t b = 0; b < steps_per_epoch; ++b)
             {
                 std::vector<at::Tensor> inputs, labels, observed;
-                for (std::size_t i = static_cast<std::size_t>(b) * static_cast<std::size_t>(config_.batch_size);
-                     i < std::min(order.size(), static_cast<std::size_t>(b + 1) * static_cast<std::size_t>(config_.batch_size)); ++i)
+                const BatchShard shard = shardOfStep(order.size(), world, rank, config_.batch_size, static_cast<std::size_t>(b));
+                for (std::size_t i = shard.first; i < shard.last; ++i)
                 {
                     BevSample sample = dataset.load(order[i]);
-                    augment(sample, config_.augmentation, rng);
+                    // Each position of the epoch augments alike whichever rank loads it.
+                    std::mt19937_64 sample_rng(augmentationSeed(config_.seed, epoch, i));
+                    augment(sample, config_.augmentation, sample_rng);
                     if (config_.method == TrainingMethod::JungMaskContrast)
                         sample.label = regionLabels(sample.input.slice(0, 0, 3), sample.label, regions);
                     inputs.push_back(sample.input);
@@ -328,10 +393,12 @@ namespace trav::learning
                 const at::Tensor seen = at::stack(observed).reshape({-1});
                 const at::Tensor features = net->forward(input).permute({0, 2, 3, 1}).reshape({-1, d});
                 const int most = config_.loss.pixels_per_class;
-                const at::Tensor z_trav = samplePixels(features, label.eq(kLabelTraversable), most, generator);
-                const at::Tensor z_untrav = samplePixels(features, label.eq(kLabelNonTraversable), most, generator);
-                const at::Tensor z_unlabel = samplePixels(features, label.eq(kLabelUnlabelled).logical_and(seen), most,
-                                                           generator);  // observed cells only
+                // Drawn over the global batch (every rank's frames), so the loss is the global batch's.
+                const at::Tensor z_trav = sampleGlobalPixels(features, label.eq(kLabelTraversable), most, generator, group);
+                const at::Tensor z_untrav =
+                    sampleGlobalPixels(features, label.eq(kLabelNonTraversable), most, generator, group);
+                const at::Tensor z_unlabel = sampleGlobalPixels(features, label.eq(kLabelUnlabelled).logical_and(seen),
+                                                                most, generator, group);  // observed cells only
                 queue_trav.push(z_trav);
                 queue_untrav.push(z_untrav);
                 const bool prototype_terms = terms.use_cluster || terms.use_unlabel;
@@ -343,6 +410,14 @@ namespace trav::learning
                                                          config_.loss.min_samples_per_prototype, kmeans_options, generator);
                     prototypes_untrav = prototypeHierarchy(queue_untrav.contents(), config_.loss.cluster_counts,
                                                            config_.loss.min_samples_per_prototype, kmeans_options, generator);
+                    if (group != nullptr)
+                    {
+                        // Every rank clustered the same queues with the same generator; rank 0's centres are
+                        // broadcast so that no rounding difference (another GPU, another kernel) can set them apart.
+                        std::vector<at::Tensor> centres = prototypes_trav;
+                        centres.insert(centres.end(), prototypes_untrav.begin(), prototypes_untrav.end());
+                        group->broadcast(centres, 0);
+                    }
                 }
                 const double tau = config_.loss.tau;
                 const at::Tensor zero = z_trav.sum() * 0.0;  // keeps the graph when a term is off
@@ -378,16 +453,19 @@ namespace trav::learning
                     result.message = message.str();
                     result.steps = step;
                     result.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
-                    writeTextAtomically((out / kLossesFile).string(), lossesCsv(log));
+                    if (writes)
+                        writeTextAtomically((out / kLossesFile).string(), lossesCsv(log));
                     return result;
                 }
                 const double fraction = total_steps > 0 ? static_cast<double>(step) / static_cast<double>(total_steps) : 0.0;
                 entry.lr = setLearningRate(optimizer, config_.learning_rate * std::pow(1.0 - fraction, config_.poly_power));
                 optimizer.zero_grad();
                 loss.backward();
+                if (group != nullptr)
+                    allreduceGradients(net->parameters(), *group, bucket_bytes);  // the global loss's gradient
                 optimizer.step();
                 ++step;
-                bevs += input.size(0);
+                bevs += input.size(0) * world;
                 log.push_back(entry);
                 if (progress)
                 {
@@ -407,6 +485,7 @@ namespace trav::learning
                     const std::int64_t done_here = step - steps_per_epoch * first_epoch;
                     p.eta_s = done_here > 0 ? elapsed / static_cast<double>(done_here) * static_cast<double>(total_steps - step) : 0.0;
                     p.validation_auroc = last_auroc;
+                    p.rank = rank;
                     progress(p);
                 }
                 result.final_loss = entry.loss;
@@ -423,7 +502,10 @@ namespace trav::learning
                                                            generator)
                                             .front()
                                       : at::cat(prototypes_trav);
-                last_auroc = validate(net, dataset, validation_frames, bank, device).auroc;
+                if (writes)
+                    last_auroc = validate(net, dataset, validation_frames, bank, device).auroc;
+                if (group != nullptr)
+                    last_auroc = broadcastValues({last_auroc}, *group)[0];
                 if (!log.empty())
                     log.back().val_auroc = last_auroc;
                 // Only the method's own model competes: not an epoch of eq. 12's warm-up (lambda < 1), whose
@@ -438,13 +520,14 @@ namespace trav::learning
                     if (last_auroc >= best_auroc - kValidationGain)
                     {
                         best_epoch = epoch + 1;
-                        saveModel(net, (checkpoint / kBestDir).string());
+                        if (writes)
+                            saveModel(net, (checkpoint / kBestDir).string());
                     }
                 }
                 stop_early = config_.early_stopping_patience > 0 && improved_epoch > 0 &&
                              epoch + 1 - improved_epoch >= config_.early_stopping_patience && epoch + 1 < config_.epochs;
             }
-            if ((epoch + 1) % config_.checkpoint_every_epochs == 0 || epoch + 1 == config_.epochs || stop_early)
+            if (writes && ((epoch + 1) % config_.checkpoint_every_epochs == 0 || epoch + 1 == config_.epochs || stop_early))
             {
                 saveModel(net, checkpoint.string());
                 const std::string optimizer_file = (checkpoint / kOptimizerFile).string();
@@ -463,6 +546,30 @@ namespace trav::learning
                 result.stopped_early = true;
                 break;
             }
+        }
+        result.steps = step;
+        const double training_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - run_started).count();
+        result.bevs_per_second = training_s > 0 ? static_cast<double>(bevs) / training_s : 0.0;
+        result.best_validation_auroc = best_epoch > 0 ? best_auroc : kNaN;
+        result.best_epoch = best_epoch;
+        result.weights_fingerprint = parameterFingerprint(*net);
+        if (group != nullptr)
+        {
+            // Guard of the data-parallel contract: every rank must end with rank 0's weights.
+            const at::Tensor mine = at::tensor({static_cast<std::int64_t>(result.weights_fingerprint)},
+                                               at::TensorOptions().dtype(at::kLong));
+            for (const at::Tensor &theirs : group->allgather(group->backend() == "nccl" ? mine.to(device) : mine))
+                if (theirs.cpu().item<std::int64_t>() != mine.item<std::int64_t>())
+                    throw DistributedError("distributed training, rank " + std::to_string(rank) +
+                                           ": the ranks ended with different weights (a bug: please report it)");
+        }
+        if (!writes)
+        {
+            result.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
+            result.message = "rank " + std::to_string(rank) + " of " + std::to_string(world) + ": trained " +
+                             std::to_string(result.epochs_done) + " epochs (" + std::to_string(step) +
+                             " steps); rank 0 writes the model";
+            return result;
         }
         net->to(c10::Device(c10::kCPU));
         if (best_epoch > 0 && fs::is_regular_file(checkpoint / kBestDir / "model.yaml"))
@@ -491,13 +598,8 @@ namespace trav::learning
             if (std::isfinite(s.val_auroc))
                 validation.values.push_back(s.val_auroc);
         writeLossCurve((out / "loss_curve.png").string(), series, validation);
-        result.steps = step;
         result.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
-        const double training_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - run_started).count();
-        result.bevs_per_second = training_s > 0 ? static_cast<double>(bevs) / training_s : 0.0;
         result.model_dir = out_dir_;
-        result.best_validation_auroc = best_epoch > 0 ? best_auroc : kNaN;
-        result.best_epoch = best_epoch;
         std::ostringstream message;
         if (first_epoch >= config_.epochs)
             message << "nothing to train: the checkpoint already holds " << first_epoch << " of " << config_.epochs

@@ -1,5 +1,6 @@
 #include "trav/learning/TraversabilityNet.h"
 
+#include "DataParallel.h"
 #include "NetworkBlocks.h"
 
 #include "trav/core/Error.h"
@@ -56,7 +57,14 @@ namespace trav::learning
     {
         if (!is_training() && fused_weight_.defined())
             return at::conv2d(x, fused_weight_, fused_bias_, {stride_, stride_}, {padding_, padding_});
+        if (is_training() && sync_group_)
+            return synchronisedBatchNorm(conv_->forward(x), *bn_, *sync_group_);
         return bn_->forward(conv_->forward(x));
+    }
+
+    void ConvBnImpl::synchroniseBatchNorm(std::shared_ptr<TrainingGroup> group)
+    {
+        sync_group_ = std::move(group);
     }
 
     void ConvBnImpl::fuse()
@@ -190,5 +198,12 @@ namespace trav::learning
         for (const auto &module : modules(/*include_self=*/false))
             if (auto conv_bn = std::dynamic_pointer_cast<ConvBnImpl>(module))
                 conv_bn->fuse();
+    }
+
+    void TraversabilityNetImpl::synchroniseBatchNorm(const std::shared_ptr<TrainingGroup> &group)
+    {
+        for (const auto &module : modules(/*include_self=*/false))
+            if (auto conv_bn = std::dynamic_pointer_cast<ConvBnImpl>(module))
+                conv_bn->synchroniseBatchNorm(group);
     }
 }  // namespace trav::learning

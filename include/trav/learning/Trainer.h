@@ -17,11 +17,19 @@
 /// self-supervised labels (ValidationScore.h; never ground truth, never test frames). The saved model is then
 /// the best epoch's among those after eq. 12's warm-up, and with early_stopping_patience the run ends once that
 /// many epochs brought no gain.
+///
+/// Data-parallel (a TrainingGroup of W ranks, DistributedTraining.h): `batch_size` is per rank, a step trains a
+/// global batch of W * batch_size frames, an epoch has ceil(frames / (W * batch_size)) steps (the frame order
+/// padded to a multiple of W, as PyTorch's DistributedSampler does), every rank runs the same steps on its own
+/// shard of each global batch, and rank 0 alone reads a checkpoint to resume, validates, and writes the output
+/// folder; the other ranks write nothing. Only the prototype methods (trav, jung-mask-contrast) train this way.
 
+#include "trav/learning/DistributedTraining.h"
 #include "trav/learning/TrainingConfig.h"
 
 #include <cstdint>
 #include <functional>
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -44,6 +52,7 @@ namespace trav::learning
         double eta_s = 0;            ///< estimated time left [s]
         /// \brief The latest epoch's validation AUROC (NaN before the first validation or without validation).
         double validation_auroc = 0;
+        int rank = 0;  ///< the rank reporting (0 without a distributed job; only rank 0 should draw progress)
     };
     using ProgressCallback = std::function<void(const TrainingProgress &)>;
 
@@ -57,25 +66,31 @@ namespace trav::learning
         double final_loss = 0;
         double seconds = 0;
         double bevs_per_second = 0;
-        std::string model_dir;    ///< where the model is (the output folder; empty when diverged)
+        std::string model_dir;    ///< where the model is (the output folder; empty when diverged, and on ranks > 0)
         /// \brief The best validation AUROC, and the saved model's epoch (1-based): the latest within 1e-4 of the
         /// best. NaN and 0 without validation.
         double best_validation_auroc = 0;
         int best_epoch = 0;
         bool stopped_early = false;  ///< early_stopping_patience epochs brought no gain: stopped before `epochs`
+        /// \brief FNV-1a of the last epoch's parameters and buffers (before the best epoch's are restored): equal
+        /// on every rank of a job (the Trainer checks it and throws DistributedError otherwise).
+        std::uint64_t weights_fingerprint = 0;
     };
 
     /// \brief One training run.
     class Trainer
     {
     public:
-        /// \param device "cpu", "cuda", "cuda:N". \throws InputError for a bad config or device, or data folders
-        /// that do not read (BevDataset), or fewer than one training frame.
+        /// \param device "cpu", "cuda", "cuda:N". \param group the ranks of a data-parallel job (null: one
+        /// process); `out_dir` is used by its rank 0 only. \throws InputError for a bad config or device, or data
+        /// folders that do not read (BevDataset), or fewer than one training frame, or a group with a method that
+        /// does not train data-parallel.
         Trainer(const TrainingConfig &config, const std::vector<std::string> &data_dirs, std::string out_dir,
-                const std::string &device = "cpu");
+                const std::string &device = "cpu", std::shared_ptr<TrainingGroup> group = nullptr);
 
         /// \brief Trains; with `resume`, continues from out_dir/checkpoint (\throws InputError when it is
-        /// missing or of another config). Progress goes to `progress` after every step.
+        /// missing or of another config). Progress goes to `progress` after every step (rank 0's only).
+        /// \throws DistributedError when a peer of a data-parallel job fails.
         TrainingResult run(bool resume, const ProgressCallback &progress = {});
 
         /// \brief Frame indices of the held-out part (for evaluation).
@@ -89,6 +104,7 @@ namespace trav::learning
         std::vector<std::string> data_dirs_;
         std::string out_dir_;
         std::string device_;
+        std::shared_ptr<TrainingGroup> group_;
         std::vector<std::size_t> train_frames_;
         std::vector<std::size_t> validation_frames_;
         std::vector<std::size_t> test_frames_;

@@ -21,6 +21,7 @@ namespace trav::learning
     class ResNetEncoderImpl;
     class SkipDecoderImpl;
     class ConvBnImpl;
+    class TrainingGroup;
 
     /// \brief The network. Build it with a NetworkConfig; forward() maps [B, C, H, W] to [B, D, H, W].
     class TraversabilityNetImpl : public torch::nn::Module
@@ -37,6 +38,11 @@ namespace trav::learning
         /// it after moving the module to its device, and again after changing the weights). Training mode
         /// ignores the folded weights.
         void fuseBatchNorm();
+
+        /// \brief In training mode, every batch normalisation takes its statistics over the global batch of
+        /// `group`'s ranks (a collective in forward and backward: all ranks run the same steps); null: over
+        /// this process's batch (the default).
+        void synchroniseBatchNorm(const std::shared_ptr<TrainingGroup> &group);
 
         const NetworkConfig &config() const
         {
