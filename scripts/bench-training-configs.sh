@@ -5,7 +5,8 @@
 # and six test drives (other seeds, scenarios, rigs, dusk and night; 60 sweeps), trains each config on the training
 # drives, then per test drive runs the live layer with the adaptive queue (empty at the start) and with the
 # training bank, and scores both against ground truth. Reuses whatever OUT_DIR already holds. Prints one line per
-# run; ~5 minutes per config on 2 cores after ~3 minutes of data.
+# run; ~5 minutes per config on 2 cores after ~3 minutes of data. TRAIN_ARGS adds arguments to trav train (e.g.
+# TRAIN_ARGS="--nproc 2": a data-parallel job of 2 local ranks, docs/BENCHMARKS.md "Data-parallel training").
 set -uo pipefail
 cd "$(dirname "$0")/.."
 if [ $# -lt 2 ]; then sed -n '2,8p' "$0" | sed 's/^# \{0,1\}//'; exit 2; fi
@@ -29,8 +30,9 @@ sim t6 --scenario mountain-road --seed 1201 --frames 60 --time-of-day dusk --lid
 for config in "$@"; do
   name=$(basename "$config" .yaml)
   start=$(date +%s)
+  # shellcheck disable=SC2086 # TRAIN_ARGS: several words
   [ -f "$E/model-$name/model.yaml" ] || "$T" train --data "$E/s1-bev" --data "$E/m2-bev" --config "$config" \
-    --out "$E/model-$name" 2>&1 | grep -v "^\[" | tail -4
+    --out "$E/model-$name" ${TRAIN_ARGS:-} 2>&1 | grep -v "^\[" | tail -4
   echo "$name trained in $(( $(date +%s) - start )) s"
   for t in t1 t2 t3 t4 t5 t6; do
     for mode in adaptive fixed; do

@@ -228,6 +228,7 @@ namespace trav::app
             ->capture_default_str();
         command->add_option("--dist-timeout", options->timeout_s,
                             "seconds a rank waits for the others (rendezvous and each step) before it fails")
+            ->check(CLI::Range(0.001, 86400.0))
             ->capture_default_str();
         command->add_flag("--local-batch-norm", options->local_batch_norm,
                           "batch-norm statistics per rank instead of over the global batch");

@@ -12,6 +12,10 @@ if(TARGET trav_learning)
   add_executable(trav_learning_benchmark LearningBenchmark.cpp)
   target_link_libraries(trav_learning_benchmark PRIVATE trav_learning trav_warnings opencv_core opencv_imgcodecs)
   target_include_directories(trav_learning_benchmark PRIVATE ${PROJECT_SOURCE_DIR}/tests)
+  # The communication of a data-parallel training step between 2 local ranks (Gloo over loopback).
+  add_executable(trav_collectives_benchmark CollectivesBenchmark.cpp)
+  target_link_libraries(trav_collectives_benchmark PRIVATE trav_learning trav_warnings)
+  target_include_directories(trav_collectives_benchmark PRIVATE ${PROJECT_SOURCE_DIR}/src/learning)  # DataParallel.h
 endif()
 
 # trav::online: prototype similarity over a whole BEV and the per-frame CRP update (Google Benchmark).

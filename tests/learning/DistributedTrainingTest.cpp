@@ -64,6 +64,17 @@ namespace trav::learning
             return c;
         }
 
+        constexpr const char *kJobVariables[] = {"WORLD_SIZE", "RANK", "LOCAL_RANK", "LOCAL_WORLD_SIZE", "MASTER_ADDR",
+                                                 "MASTER_PORT"};
+
+        bool isJobVariable(const std::string &entry)
+        {
+            for (const char *name : kJobVariables)
+                if (entry.rfind(std::string(name) + "=", 0) == 0)
+                    return true;
+            return false;
+        }
+
         int freeLoopbackPort()
         {
             const int fd = ::socket(AF_INET, SOCK_STREAM, 0);
@@ -116,7 +127,8 @@ namespace trav::learning
             {
                 std::vector<std::string> environment;
                 for (char **v = environ; *v != nullptr; ++v)
-                    environment.emplace_back(*v);
+                    if (!isJobVariable(*v))
+                        environment.emplace_back(*v);
                 const std::string out = rank == 0 ? work + "/model" : work + "/model-of-rank-" + std::to_string(rank);
                 for (const std::string &entry :
                      {"WORLD_SIZE=" + std::to_string(world), "RANK=" + std::to_string(rank),
@@ -371,7 +383,7 @@ namespace trav::learning
 
     TEST(DistributedTraining, TheEnvironmentOfTorchrunDescribesTheJob)
     {
-        for (const char *name : {"WORLD_SIZE", "RANK", "LOCAL_RANK", "LOCAL_WORLD_SIZE", "MASTER_ADDR", "MASTER_PORT"})
+        for (const char *name : kJobVariables)
             ::unsetenv(name);
         EXPECT_FALSE(distributedOptionsFromEnvironment().distributed());
         ::setenv("WORLD_SIZE", "4", 1);
@@ -404,6 +416,8 @@ namespace trav::learning
         {
             EXPECT_NE(std::string(e.what()).find("MASTER_PORT is missing"), std::string::npos) << e.what();
         }
+        for (const char *name : kJobVariables)
+            ::unsetenv(name);  // the other tests of this process run without a job
         DistributedOptions bad;
         bad.backend = "mpi";
         EXPECT_NE(bad.validate().find("backend"), std::string::npos);
