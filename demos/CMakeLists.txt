@@ -4,7 +4,6 @@ find_package(CLI11 REQUIRED)
 # Pieces the commands share (planning jobs, pictures, progress bars); not installed.
 add_library(trav_app STATIC
   app/CliSupport.cpp
-  app/LocalRanks.cpp
   app/PlanningJob.cpp
   app/MapRendering.cpp
   app/BenchmarkRunner.cpp
@@ -34,7 +33,7 @@ endif()
 if(TARGET trav_online)
   # trav train, trav run: the network (TRAV_BUILD_LEARNING, LibTorch) and the live cost layer.
   target_sources(trav_app PRIVATE app/LiveRun.cpp app/ClosedLoopDrive.cpp app/OfflinePrediction.cpp
-    app/Reproduction.cpp)
+    app/Reproduction.cpp app/LocalRanks.cpp)
   target_link_libraries(trav_app PUBLIC trav_online trav_learning trav_eval)
   target_compile_definitions(trav_app PUBLIC TRAV_HAVE_LEARNING)
   # trav reproduce's full run trains with configs/cpu.yaml, built in (app/ResultsConfig.h.in): one file holds

@@ -3,12 +3,10 @@
 #include "CliSupport.h"
 
 #include "trav/core/Error.h"
+#include "trav/learning/DistributedTraining.h"
 
-#include <arpa/inet.h>
-#include <netinet/in.h>
 #include <signal.h>
 #include <spawn.h>
-#include <sys/socket.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -25,25 +23,6 @@ namespace trav::app
 {
     namespace
     {
-        /// A port nobody listens on now (the kernel's pick for port 0), as torchrun's standalone mode picks one.
-        int freeLoopbackPort()
-        {
-            const int socket_fd = ::socket(AF_INET, SOCK_STREAM, 0);
-            if (socket_fd < 0)
-                throw InputError(std::string("--nproc: cannot open a socket to pick a port (") + std::strerror(errno) + ")");
-            sockaddr_in address{};
-            address.sin_family = AF_INET;
-            address.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
-            address.sin_port = 0;
-            socklen_t length = sizeof address;
-            const bool picked = ::bind(socket_fd, reinterpret_cast<sockaddr *>(&address), sizeof address) == 0 &&
-                                ::getsockname(socket_fd, reinterpret_cast<sockaddr *>(&address), &length) == 0;
-            ::close(socket_fd);
-            if (!picked)
-                throw InputError(std::string("--nproc: cannot pick a free loopback port (") + std::strerror(errno) + ")");
-            return ntohs(address.sin_port);
-        }
-
         int exitCodeOf(int status)
         {
             if (WIFEXITED(status))
@@ -85,7 +64,7 @@ namespace trav::app
             throw InputError("--nproc " + std::to_string(options.processes) + ": must be >= 2");
         if (options.master_port < 0 || options.master_port > 65535)
             throw InputError("--master-port " + std::to_string(options.master_port) + ": must be in [0, 65535]");
-        const int port = options.master_port > 0 ? options.master_port : freeLoopbackPort();
+        const int port = options.master_port > 0 ? options.master_port : learning::freeLoopbackPort();
         std::vector<std::string> base_environment;
         for (char **variable = environ; *variable != nullptr; ++variable)
         {

@@ -4,12 +4,19 @@
 
 #include <ATen/ATen.h>
 
+#include <arpa/inet.h>
+#include <netinet/in.h>
+#include <sys/socket.h>
+#include <unistd.h>
+
 #include <cerrno>
 #include <chrono>
 #include <cmath>
 #include <cstdlib>
+#include <cstring>
 #include <limits>
 #include <sstream>
+#include <thread>
 
 #if defined(TRAV_HAVE_C10D_GLOO) || defined(TRAV_HAVE_C10D_NCCL)
 #include <torch/csrc/distributed/c10d/PrefixStore.hpp>
@@ -100,6 +107,27 @@ namespace trav::learning
         options.master_address = environment("MASTER_ADDR");
         options.master_port = static_cast<int>(integerVariable("MASTER_PORT", 1, 65535));
         return options;
+    }
+
+    int freeLoopbackPort()
+    {
+        const int socket_fd = ::socket(AF_INET, SOCK_STREAM, 0);
+        if (socket_fd < 0)
+            throw InputError(std::string("distributed training: cannot open a socket to pick a port (") +
+                             std::strerror(errno) + ")");
+        sockaddr_in address{};
+        address.sin_family = AF_INET;
+        address.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
+        address.sin_port = 0;
+        socklen_t length = sizeof address;
+        const bool picked = ::bind(socket_fd, reinterpret_cast<sockaddr *>(&address), sizeof address) == 0 &&
+                            ::getsockname(socket_fd, reinterpret_cast<sockaddr *>(&address), &length) == 0;
+        const int error = errno;
+        ::close(socket_fd);
+        if (!picked)
+            throw InputError(std::string("distributed training: cannot pick a free loopback port (") +
+                             std::strerror(error) + ")");
+        return ntohs(address.sin_port);
     }
 
     bool distributedBackendAvailable(const std::string &backend)
@@ -285,11 +313,19 @@ namespace trav::learning
                                       std::to_string(options.world_size);
                     }
                     store.set("world_size/verdict", bytesOf(verdict));
+                    // Rank 0 serves the store: on a mismatch it fails, and its store with it, only once the others
+                    // have read why (or the timeout passed).
+                    const auto deadline = std::chrono::steady_clock::now() +
+                                          std::chrono::milliseconds(static_cast<long>(options.timeout_s * 1000.0));
+                    while (verdict != "ok" && store.add("world_size/read", 0) < options.world_size - 1 &&
+                           std::chrono::steady_clock::now() < deadline)
+                        std::this_thread::sleep_for(std::chrono::milliseconds(5));
                 }
                 else
                 {
                     const std::vector<std::uint8_t> text = store.get("world_size/verdict");
                     verdict.assign(text.begin(), text.end());
+                    store.add("world_size/read", 1);
                 }
             }
             catch (const std::exception &e)

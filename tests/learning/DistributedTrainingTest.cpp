@@ -75,18 +75,6 @@ namespace trav::learning
             return false;
         }
 
-        int freeLoopbackPort()
-        {
-            const int fd = ::socket(AF_INET, SOCK_STREAM, 0);
-            sockaddr_in address{};
-            address.sin_family = AF_INET;
-            address.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
-            socklen_t length = sizeof address;
-            EXPECT_EQ(::bind(fd, reinterpret_cast<sockaddr *>(&address), sizeof address), 0);
-            EXPECT_EQ(::getsockname(fd, reinterpret_cast<sockaddr *>(&address), &length), 0);
-            ::close(fd);
-            return ntohs(address.sin_port);
-        }
 
         std::string readFile(const std::string &path)
         {

@@ -50,6 +50,10 @@ namespace trav::learning
     /// variable when one is malformed, or when WORLD_SIZE > 1 and RANK, MASTER_ADDR or MASTER_PORT is missing.
     DistributedOptions distributedOptionsFromEnvironment(const DistributedOptions &defaults = {});
 
+    /// \brief A loopback port nobody listens on now (the kernel's pick), for a one-machine job's rendezvous (as
+    /// torchrun's standalone mode picks one). \throws InputError when no socket can be opened.
+    int freeLoopbackPort();
+
     /// \brief Whether this build has the backend ("gloo", "nccl").
     bool distributedBackendAvailable(const std::string &backend);
 
