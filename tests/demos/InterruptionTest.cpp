@@ -1,0 +1,193 @@
+// Faults from outside (docs/RELIABILITY.md, "Interruption" and "All or nothing"): SIGINT / SIGTERM stop a command
+// at its next progress step with exit 130 and nothing left behind; kill -9 leaves only the hidden staging folder,
+// which the next command writing the same --out removes; a data-parallel `trav train --nproc 2` stops all its ranks.
+#include "CliRunner.h"
+
+#include <gtest/gtest.h>
+
+#include <fcntl.h>
+#include <signal.h>
+#include <spawn.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <chrono>
+#include <filesystem>
+#include <fstream>
+#include <functional>
+#include <string>
+#include <thread>
+#include <vector>
+
+extern char **environ;
+
+#ifdef TRAV_HAVE_PERCEPTION
+namespace trav
+{
+    namespace
+    {
+        namespace fs = std::filesystem;
+        using Clock = std::chrono::steady_clock;
+
+        /// trav with `arguments`, its output discarded; returns its pid.
+        pid_t startTrav(const std::vector<std::string> &arguments)
+        {
+            std::vector<std::string> words{TRAV_CLI};
+            words.insert(words.end(), arguments.begin(), arguments.end());
+            std::vector<char *> argv;
+            for (std::string &w : words)
+                argv.push_back(w.data());
+            argv.push_back(nullptr);
+            posix_spawn_file_actions_t files;
+            posix_spawn_file_actions_init(&files);
+            posix_spawn_file_actions_addopen(&files, STDOUT_FILENO, "/dev/null", O_WRONLY, 0);
+            posix_spawn_file_actions_addopen(&files, STDERR_FILENO, "/dev/null", O_WRONLY, 0);
+            pid_t pid = 0;
+            EXPECT_EQ(::posix_spawn(&pid, TRAV_CLI, &files, nullptr, argv.data(), environ), 0);
+            posix_spawn_file_actions_destroy(&files);
+            return pid;
+        }
+
+        /// Waits up to `seconds` for `condition`; false when it never held.
+        bool waitFor(const std::function<bool()> &condition, double seconds)
+        {
+            const auto deadline = Clock::now() + std::chrono::duration<double>(seconds);
+            while (!condition())
+            {
+                if (Clock::now() > deadline)
+                    return false;
+                std::this_thread::sleep_for(std::chrono::milliseconds(20));
+            }
+            return true;
+        }
+
+        /// The exit code of `pid` (128 + signal when killed), or -1 after `seconds` (then it is killed).
+        int exitCodeWithin(pid_t pid, double seconds)
+        {
+            int status = 0;
+            const bool ended = waitFor([&] { return ::waitpid(pid, &status, WNOHANG) == pid; }, seconds);
+            if (!ended)
+            {
+                ::kill(pid, SIGKILL);
+                ::waitpid(pid, &status, 0);
+                return -1;
+            }
+            return WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
+        }
+
+        fs::path stagingOf(const fs::path &out, pid_t pid)
+        {
+            return out.parent_path() / ("." + out.filename().string() + ".partial-" + std::to_string(pid));
+        }
+
+        std::size_t filesIn(const fs::path &dir)
+        {
+            std::error_code error;
+            if (!fs::is_directory(dir, error))
+                return 0;
+            std::size_t count = 0;
+            for (auto it = fs::recursive_directory_iterator(dir, error); !error && it != fs::recursive_directory_iterator();
+                 it.increment(error))
+                ++count;
+            return count;
+        }
+
+        struct Scratch
+        {
+            Scratch() : dir(fs::temp_directory_path() / ("trav_interruption_" + std::to_string(::getpid())))
+            {
+                fs::remove_all(dir);
+                fs::create_directories(dir);
+            }
+            ~Scratch()
+            {
+                std::error_code error;
+                fs::remove_all(dir, error);
+            }
+            fs::path dir;
+        };
+
+        const std::vector<std::string> kLongDrive{"simulate", "--scenario", "offroad-summer", "--seed", "3",
+                                                  "--frames", "5000", "--lidar-beams", "16", "--out"};
+    }  // namespace
+
+    TEST(Interruption, SigintAndSigtermStopAtTheNextFrameWithExit130AndLeaveNothing)
+    {
+        const Scratch scratch;
+        for (const int signal_number : {SIGINT, SIGTERM})
+        {
+            const fs::path out = scratch.dir / ("drive_" + std::to_string(signal_number));
+            std::vector<std::string> arguments = kLongDrive;
+            arguments.push_back(out.string());
+            const pid_t pid = startTrav(arguments);
+            const fs::path staging = stagingOf(out, pid);
+            ASSERT_TRUE(waitFor([&] { return filesIn(staging) >= 8; }, 60.0)) << "no frames in " << staging;
+            ::kill(pid, signal_number);
+            EXPECT_EQ(exitCodeWithin(pid, 30.0), 130) << "signal " << signal_number;
+            EXPECT_FALSE(fs::exists(out)) << out;
+            EXPECT_FALSE(fs::exists(staging)) << staging;
+        }
+    }
+
+    TEST(Interruption, AKilledCommandLeavesOnlyItsStagingFolderWhichTheNextRunRemoves)
+    {
+        const Scratch scratch;
+        const fs::path out = scratch.dir / "drive";
+        std::vector<std::string> arguments = kLongDrive;
+        arguments.push_back(out.string());
+        const pid_t pid = startTrav(arguments);
+        const fs::path staging = stagingOf(out, pid);
+        ASSERT_TRUE(waitFor([&] { return filesIn(staging) >= 8; }, 60.0)) << "no frames in " << staging;
+        ::kill(pid, SIGKILL);
+        EXPECT_EQ(exitCodeWithin(pid, 30.0), 128 + SIGKILL);
+        EXPECT_FALSE(fs::exists(out));
+        EXPECT_TRUE(fs::is_directory(staging)) << "kill -9 cannot clean up: the hidden staging folder stays";
+
+        const test::CliOutcome again =
+            test::runTrav("simulate --scenario offroad-summer --seed 3 --frames 2 --lidar-beams 16 --out " + out.string());
+        ASSERT_EQ(again.exit_code, 0) << again.output;
+        EXPECT_TRUE(fs::is_regular_file(out / "trav.complete"));
+        EXPECT_FALSE(fs::exists(staging)) << "the staging folder of a process that is gone is removed";
+    }
+
+#ifdef TRAV_HAVE_LEARNING
+    TEST(Interruption, SigtermToADataParallelTrainingStopsEveryRank)
+    {
+        const Scratch scratch;
+        const auto at = [&](const std::string &name) { return (scratch.dir / name).string(); };
+        test::CliOutcome made =
+            test::runTrav("simulate --scenario offroad-summer --seed 4 --frames 8 --lidar-beams 16 --out " + at("drive"));
+        ASSERT_EQ(made.exit_code, 0) << made.output;
+        made = test::runTrav("bev --drive " + at("drive") + " --out " + at("data"));
+        ASSERT_EQ(made.exit_code, 0) << made.output;
+        std::ofstream(at("long.yaml"))
+            << "network: {backbone: resnet18, input_channels: rgb, feature_dim: 8, base_width: 4, bev_rows: 300,"
+               " bev_cols: 300, resolution: 0.2}\n"
+               "loss: {cluster_counts: [2, 4], queue_capacity: 256, pixels_per_class: 32, warmup_epochs: 1}\n"
+               "training: {epochs: 100000, batch_size: 1, learning_rate: 1.0e-3, seed: 3}\n";
+        const fs::path out = scratch.dir / "model";
+        const pid_t launcher = startTrav({"train", "--nproc", "2", "--data", at("data"), "--config", at("long.yaml"),
+                                          "--out", out.string()});
+        // The ranks are the launcher's children; rank 0 stages --out under its own pid: wait for its checkpoint.
+        fs::path staging;
+        ASSERT_TRUE(waitFor(
+            [&] {
+                for (const auto &entry : fs::directory_iterator(scratch.dir))
+                    if (entry.path().filename().string().rfind(".model.partial-", 0) == 0 &&
+                        fs::exists(entry.path() / "training.yaml"))
+                    {
+                        staging = entry.path();
+                        return true;
+                    }
+                return false;
+            },
+            120.0));
+        std::this_thread::sleep_for(std::chrono::milliseconds(500));  // a few steps
+        ::kill(launcher, SIGTERM);
+        EXPECT_EQ(exitCodeWithin(launcher, 60.0), 130);
+        EXPECT_FALSE(fs::exists(out));
+        EXPECT_TRUE(waitFor([&] { return !fs::exists(staging); }, 20.0)) << staging << " stayed";
+    }
+#endif
+}  // namespace trav
+#endif
