@@ -2,6 +2,7 @@
 // write metrics.json, curves.csv and curves.png.
 #include "../app/CliSupport.h"
 #include "Commands.h"
+#include "trav/io/StagedFolder.h"
 
 #include "trav/core/Error.h"
 #ifdef TRAV_HAVE_PERCEPTION
@@ -99,7 +100,11 @@ namespace trav::app
                 });
             if (bar)
                 bar->finish();
-            eval::writeEvaluation(evaluation, out);
+            // All or nothing: the scores appear together or not at all; the default folder (<pred>/eval) is trav's
+            // own and replaced by a new evaluation, an explicit --out must be new or empty.
+            io::StagedFolder staged(out, /*replace_existing=*/cli.out.empty());
+            eval::writeEvaluation(evaluation, staged.path());
+            staged.commit();
             printTable(evaluation, out);
             return kExitSuccess;
         }

@@ -8,10 +8,13 @@
 
 #include <unistd.h>
 
+#include <cerrno>
 #include <cstdio>
+#include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <functional>
+#include <sstream>
 #include <string>
 
 namespace trav::learning
@@ -41,6 +44,25 @@ namespace trav::learning
         }
     }
 
+    /// \brief What `serialise(stream)` writes, in memory. LibTorch's archive writer must never write a file itself:
+    /// when a write fails (a full disk) its destructor throws during the unwinding and the process aborts
+    /// (LibTorch 1.13, PyTorchStreamWriter), so trav serialises to memory and writes the file with checked I/O.
+    /// \throws InputError naming `what` when serialising fails.
+    template <typename Serialise>
+    std::string serialisedBytes(Serialise serialise, const std::string &what = "weights")
+    {
+        std::ostringstream bytes(std::ios::binary);
+        try
+        {
+            serialise(bytes);
+        }
+        catch (const std::exception &e)
+        {
+            throw InputError(what + ": cannot serialise (" + e.what() + ")");
+        }
+        return bytes.str();
+    }
+
     /// \brief writeAtomically() of a text.
     inline void writeTextAtomically(const std::string &path, const std::string &text)
     {
@@ -49,7 +71,7 @@ namespace trav::learning
             out << text;
             out.flush();
             if (!out)
-                throw InputError(path + ": cannot write");
+                throw InputError(path + ": cannot write (" + std::strerror(errno) + ")");
         });
     }
 }  // namespace trav::learning

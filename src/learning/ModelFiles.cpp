@@ -63,22 +63,13 @@ namespace trav::learning
     {
         void writeWeightsFile(torch::nn::Module &module, const std::string &weights)
     {
-        writeAtomically(weights, [&](const std::string &temp) {
-            torch::serialize::OutputArchive archive;
-            at::NoGradGuard no_grad;
-            for (const auto &p : module.named_parameters())
-                archive.write(p.key(), p.value().detach().to(at::kCPU));
-            for (const auto &b : module.named_buffers())
-                archive.write(b.key(), b.value().detach().to(at::kCPU), /*is_buffer=*/true);
-            try
-            {
-                archive.save_to(temp);
-            }
-            catch (const c10::Error &e)
-            {
-                throw InputError(weights + ": cannot write (" + e.what_without_backtrace() + ")");
-            }
-        });
+        torch::serialize::OutputArchive archive;
+        at::NoGradGuard no_grad;
+        for (const auto &p : module.named_parameters())
+            archive.write(p.key(), p.value().detach().to(at::kCPU));
+        for (const auto &b : module.named_buffers())
+            archive.write(b.key(), b.value().detach().to(at::kCPU), /*is_buffer=*/true);
+        writeTextAtomically(weights, serialisedBytes([&](std::ostream &out) { archive.save_to(out); }));
     }
 
     void checkWeightsFile(const std::string &weights, unsigned long long bytes, const std::string &fnv1a64)

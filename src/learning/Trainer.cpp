@@ -531,7 +531,8 @@ namespace trav::learning
             {
                 saveModel(net, checkpoint.string());
                 const std::string optimizer_file = (checkpoint / kOptimizerFile).string();
-                writeAtomically(optimizer_file, [&](const std::string &temp) { torch::save(optimizer, temp); });
+                writeTextAtomically(optimizer_file, serialisedBytes([&](std::ostream &bytes) { torch::save(optimizer, bytes); },
+                                                                    optimizer_file));
                 std::ostringstream state;
                 state << "epochs_done: " << epoch + 1 << "\nsteps_done: " << step << "\nseed: " << config_.seed << "\n"
                       << std::setprecision(9);

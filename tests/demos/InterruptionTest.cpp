@@ -8,6 +8,7 @@
 #include <fcntl.h>
 #include <signal.h>
 #include <spawn.h>
+#include <sys/resource.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -15,6 +16,7 @@
 #include <filesystem>
 #include <fstream>
 #include <functional>
+#include <iterator>
 #include <string>
 #include <thread>
 #include <vector>
@@ -46,6 +48,39 @@ namespace trav
             EXPECT_EQ(::posix_spawn(&pid, TRAV_CLI, &files, nullptr, argv.data(), environ), 0);
             posix_spawn_file_actions_destroy(&files);
             return pid;
+        }
+
+        /// trav with `arguments` under a file size limit of `bytes` (RLIMIT_FSIZE, SIGXFSZ ignored: a write past it
+        /// fails with EFBIG, as on a full disk); waits for it; its exit code and what it said.
+        test::CliOutcome runTravWithFileSizeLimit(const std::vector<std::string> &arguments, rlim_t bytes)
+        {
+            const std::string log = (fs::temp_directory_path() / ("trav_fsize_" + std::to_string(::getpid()) + ".log")).string();
+            std::vector<std::string> words{TRAV_CLI};
+            words.insert(words.end(), arguments.begin(), arguments.end());
+            std::vector<char *> argv;
+            for (std::string &w : words)
+                argv.push_back(w.data());
+            argv.push_back(nullptr);
+            const pid_t pid = ::fork();
+            if (pid == 0)
+            {
+                const int fd = ::open(log.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+                ::dup2(fd, STDOUT_FILENO);
+                ::dup2(fd, STDERR_FILENO);
+                const rlimit limit{bytes, bytes};
+                ::setrlimit(RLIMIT_FSIZE, &limit);
+                ::signal(SIGXFSZ, SIG_IGN);
+                ::execv(TRAV_CLI, argv.data());
+                ::_exit(127);
+            }
+            test::CliOutcome outcome;
+            int status = 0;
+            ::waitpid(pid, &status, 0);
+            outcome.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
+            std::ifstream in(log);
+            outcome.output.assign(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
+            fs::remove(log);
+            return outcome;
         }
 
         /// Waits up to `seconds` for `condition`; false when it never held.
@@ -148,6 +183,58 @@ namespace trav
         ASSERT_EQ(again.exit_code, 0) << again.output;
         EXPECT_TRUE(fs::is_regular_file(out / "trav.complete"));
         EXPECT_FALSE(fs::exists(staging)) << "the staging folder of a process that is gone is removed";
+    }
+
+    // A full disk (here: a file size limit, the same failed write) is an error naming the file, exit 2, and the
+    // staged output is removed, for every command that writes a folder (LibTorch's archive writer aborted the
+    // process on a failed write before trav serialised weights to memory first: src/learning/AtomicWrite.h).
+    TEST(Interruption, AFullDiskIsAnErrorNamingTheFileAndLeavesNothing)
+    {
+        const Scratch scratch;
+        const auto at = [&](const std::string &name) { return (scratch.dir / name).string(); };
+        const auto expectNothingLeft = [&](const std::string &name) {
+            for (const auto &entry : fs::directory_iterator(scratch.dir))
+                EXPECT_NE(entry.path().filename().string().rfind("." + name + ".partial-", 0), 0u) << entry.path();
+            EXPECT_FALSE(fs::exists(at(name))) << name;
+        };
+        test::CliOutcome outcome = runTravWithFileSizeLimit(
+            {"simulate", "--scenario", "offroad-summer", "--seed", "4", "--frames", "6", "--lidar-beams", "16", "--out",
+             at("full_drive")},
+            100 * 1024);
+        EXPECT_EQ(outcome.exit_code, 2) << outcome.output;
+        EXPECT_NE(outcome.output.find(".full_drive.partial-"), std::string::npos) << outcome.output;  // names the file
+        expectNothingLeft("full_drive");
+
+        outcome = test::runTrav("simulate --scenario offroad-summer --seed 4 --frames 12 --lidar-beams 16 --out " + at("drive"));
+        ASSERT_EQ(outcome.exit_code, 0) << outcome.output;
+        outcome = runTravWithFileSizeLimit({"bev", "--drive", at("drive"), "--out", at("full_bev")}, 20 * 1024);
+        EXPECT_EQ(outcome.exit_code, 2) << outcome.output;
+        expectNothingLeft("full_bev");
+#ifdef TRAV_HAVE_LEARNING
+        outcome = test::runTrav("bev --drive " + at("drive") + " --out " + at("data"));
+        ASSERT_EQ(outcome.exit_code, 0) << outcome.output;
+        std::ofstream(at("tiny.yaml"))
+            << "network: {backbone: resnet18, input_channels: rgb, feature_dim: 8, base_width: 4, bev_rows: 300,"
+               " bev_cols: 300, resolution: 0.2}\n"
+               "loss: {cluster_counts: [2, 4], queue_capacity: 256, pixels_per_class: 32, warmup_epochs: 1}\n"
+               "training: {epochs: 1, batch_size: 2, learning_rate: 1.0e-3, max_steps_per_epoch: 1, seed: 3}\n";
+        outcome = runTravWithFileSizeLimit({"train", "--data", at("data"), "--config", at("tiny.yaml"), "--out",
+                                            at("full_model")}, 8 * 1024);
+        EXPECT_EQ(outcome.exit_code, 2) << outcome.output;
+        EXPECT_NE(outcome.output.find("cannot write"), std::string::npos) << outcome.output;
+        expectNothingLeft("full_model");
+        outcome = test::runTrav("train --data " + at("data") + " --config " + at("tiny.yaml") + " --out " + at("model"));
+        ASSERT_EQ(outcome.exit_code, 0) << outcome.output;
+        outcome = runTravWithFileSizeLimit({"run", "--drive", at("drive"), "--model", at("model"), "--out", at("full_run")},
+                                           2 * 1024);
+        EXPECT_EQ(outcome.exit_code, 2) << outcome.output;
+        expectNothingLeft("full_run");
+        outcome = test::runTrav("run --drive " + at("drive") + " --model " + at("model") + " --out " + at("run"));
+        ASSERT_EQ(outcome.exit_code, 0) << outcome.output;
+        outcome = runTravWithFileSizeLimit({"eval", "--drive", at("drive"), "--pred", at("run")}, 1024);
+        EXPECT_EQ(outcome.exit_code, 2) << outcome.output;
+        EXPECT_FALSE(fs::exists(scratch.dir / "run" / "eval")) << "no half-written evaluation";
+#endif
     }
 
 #ifdef TRAV_HAVE_LEARNING
