@@ -1,6 +1,7 @@
 // trav drive: the closed-loop experiment. The vehicle drives a generated world on its own: rendered sensors ->
 // live cost layer -> Hybrid-A* replanning -> pure pursuit, with collisions counted against the ground truth.
 #include "../app/CliSupport.h"
+#include "../app/FlagNames.h"
 #include "../app/ClosedLoopDrive.h"
 #include "Commands.h"
 
@@ -23,6 +24,7 @@ namespace trav::app
             std::string goal;
             std::string prototypes = "adaptive";
             bool start_at_route_origin = false;
+            FlagNames flags;  ///< which flag sets which field of `options`, for validate()'s messages
         };
 
         std::string scenarioNames()
@@ -96,31 +98,31 @@ namespace trav::app
         command->add_option("--goal", cli->goal,
                             "world-frame goal x,y [m] (global path: the straight line to it); default: the route point "
                             "--distance ahead");
-        command->add_option("--distance", o.distance, "without --goal: the goal lies this far ahead along the route [m]")
+        addFieldOption(*command, cli->flags, "--distance", "distance", o.distance, "without --goal: the goal lies this far ahead along the route [m]")
             ->capture_default_str();
         command->add_flag("--start-at-route-origin", cli->start_at_route_origin,
                           "start at the route's s = 0 (default: where trav simulate --seed starts)");
-        command->add_option("--max-time", o.max_time, "simulated time limit [s]")->capture_default_str();
-        command->add_option("--plan-time", o.plan_time, "Hybrid-A* time limit per frame [s]")->capture_default_str();
-        command->add_option("--frames-per-second", o.frames_per_second,
+        addFieldOption(*command, cli->flags, "--max-time", "max_time", o.max_time, "simulated time limit [s]")->capture_default_str();
+        addFieldOption(*command, cli->flags, "--plan-time", "plan_time", o.plan_time, "Hybrid-A* time limit per frame [s]")->capture_default_str();
+        addFieldOption(*command, cli->flags, "--frames-per-second", "frames_per_second", o.frames_per_second,
                             "sensor frames and replans per simulated second")
             ->capture_default_str();
-        command->add_option("--goal-tolerance", o.goal_tolerance, "reached within this distance of the goal [m]")
+        addFieldOption(*command, cli->flags, "--goal-tolerance", "goal_tolerance", o.goal_tolerance, "reached within this distance of the goal [m]")
             ->capture_default_str();
-        command->add_option("--horizon", o.horizon, "sub-goals at most this far ahead along the global path [m]")
+        addFieldOption(*command, cli->flags, "--horizon", "horizon", o.horizon, "sub-goals at most this far ahead along the global path [m]")
             ->capture_default_str();
-        command->add_option("--speed", o.cruise_speed, "cruise speed limit [m/s]")->capture_default_str();
-        command->add_option("--safety-margin", o.safety_margin, "planning footprint = the body grown by this per side [m]")
+        addFieldOption(*command, cli->flags, "--speed", "cruise_speed", o.cruise_speed, "cruise speed limit [m/s]")->capture_default_str();
+        addFieldOption(*command, cli->flags, "--safety-margin", "safety_margin", o.safety_margin, "planning footprint = the body grown by this per side [m]")
             ->capture_default_str();
-        command->add_option("--lethal-probability", o.planning.lethal_probability,
+        addFieldOption(*command, cli->flags, "--lethal-probability", "lethal_probability", o.planning.lethal_probability,
                             "observed cells with traversability below this are obstacles for the planner")
             ->capture_default_str();
-        command->add_option("--cost-weight", o.planning.cost.weight, "state cost 1 + w (1 - T) per metre")
+        addFieldOption(*command, cli->flags, "--cost-weight", "cost.weight", o.planning.cost.weight, "state cost 1 + w (1 - T) per metre")
             ->capture_default_str();
-        command->add_option("--max-failed-frames", o.max_failed_frames,
+        addFieldOption(*command, cli->flags, "--max-failed-frames", "max_failed_frames", o.max_failed_frames,
                             "frames in a row without a plan before an intervention")
             ->capture_default_str();
-        command->add_option("--max-interventions", o.max_interventions, "stop after this many interventions")
+        addFieldOption(*command, cli->flags, "--max-interventions", "max_interventions", o.max_interventions, "stop after this many interventions")
             ->capture_default_str();
         command->add_option("--prototypes", cli->prototypes,
                             "adaptive (learn while driving) or fixed (the training set's, never updated)")
@@ -133,7 +135,7 @@ namespace trav::app
         command->add_option("--similarity-mapping", o.similarity_mapping,
                             "similarity -> T: linear (default, (cosine + 1) / 2), model (the logistic mapping trav train fitted on the training labels) or a similarity_mapping.json");
         command->add_option("--device", o.device, "cpu, cuda or cuda:N")->capture_default_str();
-        command->add_option("--threads", o.threads, "LibTorch CPU threads (0: its default)")->capture_default_str();
-        command->callback([cli, &run] { run = [cli] { return runDrive(*cli); }; });
+        addFieldOption(*command, cli->flags, "--threads", "threads", o.threads, "LibTorch CPU threads (0: its default)")->capture_default_str();
+        command->callback([cli, &run] { run = [cli] { return cli->flags.explainErrorsOf([&] { return runDrive(*cli); }); }; });
     }
 }  // namespace trav::app

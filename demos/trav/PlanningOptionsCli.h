@@ -2,6 +2,7 @@
 /// \file
 /// \brief The command-line options that fill trav::plugin::PlanningOptions, shared by plan and bench.
 
+#include "../app/FlagNames.h"
 #include "trav/plugin/PlanningOptions.h"
 
 #include <CLI/CLI.hpp>
@@ -20,6 +21,8 @@ namespace trav::app
         double cost_weight = plugin::CostFunctionOptions{}.weight;
         std::string unknown = "forbid";
         double lethal_probability = plugin::PlanningOptions{}.lethal_probability;
+
+        FlagNames flags;  ///< which flag sets which field, so that resolve()'s errors name the flag
 
         /// \brief Adds --space, --footprint, --turning-radius, --cost, --cost-weight, --unknown,
         /// --lethal-probability to a (sub)command.

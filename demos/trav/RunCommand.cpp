@@ -1,6 +1,7 @@
 // trav run: a drive through the live traversability cost layer (section III-D), writing predictions in the
 // trav-drive/1 format, per-stage timings, and optionally replanning with Hybrid-A* every frame.
 #include "../app/CliSupport.h"
+#include "../app/FlagNames.h"
 #include "../app/LiveRun.h"
 #include "Commands.h"
 
@@ -20,6 +21,7 @@ namespace trav::app
             LiveRunOptions options;
             std::string prototypes = "adaptive";
             std::string plan;
+            FlagNames flags;  ///< which flag sets which field of `options`, for validate()'s messages
         };
 
         int runLive(RunCli cli)
@@ -76,18 +78,18 @@ namespace trav::app
                             "adaptive (learn while driving) or fixed (the training set's, never updated)")
             ->capture_default_str();
         command->add_option("--bank", cli->options.bank, "start from this prototype bank (prototypes.json)");
-        command->add_option("--capacity", cli->options.layer.prototypes.capacity,
+        addFieldOption(*command, cli->flags, "--capacity", "layer.prototypes.capacity", cli->options.layer.prototypes.capacity,
                             "most prototypes the queue holds (then the closest two merge)")
             ->capture_default_str();
-        command->add_option("--alpha", cli->options.layer.prototypes.new_prototype_similarity,
+        addFieldOption(*command, cli->flags, "--alpha", "layer.prototypes.new_prototype_similarity", cli->options.layer.prototypes.new_prototype_similarity,
                             "a wheel sample less similar than this to every prototype opens a new one")
             ->capture_default_str();
-        command->add_option("--momentum", cli->options.layer.prototypes.momentum, "momentum of a prototype's update")
+        addFieldOption(*command, cli->flags, "--momentum", "layer.prototypes.momentum", cli->options.layer.prototypes.momentum, "momentum of a prototype's update")
             ->capture_default_str();
-        command->add_option("--min-support", cli->options.layer.prototypes.min_support,
+        addFieldOption(*command, cli->flags, "--min-support", "layer.prototypes.min_support", cli->options.layer.prototypes.min_support,
                             "wheel samples a new prototype needs before it counts in T (adaptive; 1 = the paper)")
             ->capture_default_str();
-        command->add_option("--wheel-margin", cli->options.layer.wheel_sample_margin,
+        addFieldOption(*command, cli->flags, "--wheel-margin", "layer.wheel_sample_margin", cli->options.layer.wheel_sample_margin,
                             "wheel cells feed the queue only where the BEV is observed this far all around [m]")
             ->capture_default_str();
         command->add_option("--calibration", cli->options.calibration,
@@ -95,18 +97,18 @@ namespace trav::app
         command->add_option("--similarity-mapping", cli->options.similarity_mapping,
                             "similarity -> T: linear (default, (cosine + 1) / 2), model (the logistic mapping trav train fitted on the training labels) or a similarity_mapping.json");
         command->add_option("--device", cli->options.device, "cpu, cuda or cuda:N")->capture_default_str();
-        command->add_option("--threads", cli->options.threads, "LibTorch CPU threads (0: its default)")
+        addFieldOption(*command, cli->flags, "--threads", "threads", cli->options.threads, "LibTorch CPU threads (0: its default)")
             ->capture_default_str();
         command->add_flag("!--no-obstacle-override", cli->options.layer.obstacle_override,
                           "do not let the frame's sure LiDAR obstacles override T (the network and prototypes alone)");
         command->add_flag("!--sequential-obstacles", cli->options.layer.concurrent_obstacles,
                           "run the obstacle detector after the network on one thread (default: beside it)");
         command->add_option("--plan", cli->plan, "replan with Hybrid-A* to this odom goal x,y [m] every frame");
-        command->add_option("--plan-time", cli->options.plan_time, "Hybrid-A* time limit per frame [s]")
+        addFieldOption(*command, cli->flags, "--plan-time", "plan_time", cli->options.plan_time, "Hybrid-A* time limit per frame [s]")
             ->capture_default_str();
         command->add_option("--method", cli->options.method, "method name in run.json (default trav-<prototypes>)");
-        command->add_option("--preview-frames", cli->options.preview_frames, "rows of preview.png")
+        addFieldOption(*command, cli->flags, "--preview-frames", "preview_frames", cli->options.preview_frames, "rows of preview.png")
             ->capture_default_str();
-        command->callback([cli, &run] { run = [cli] { return runLive(*cli); }; });
+        command->callback([cli, &run] { run = [cli] { return cli->flags.explainErrorsOf([&] { return runLive(*cli); }); }; });
     }
 }  // namespace trav::app

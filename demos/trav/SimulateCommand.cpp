@@ -1,5 +1,6 @@
 // trav simulate: a synthetic off-road drive (world, route, LiDAR, camera, ground truth) in trav-drive/1.
 #include "../app/CliSupport.h"
+#include "../app/FlagNames.h"
 #include "Commands.h"
 
 #include "trav/core/Error.h"
@@ -34,6 +35,7 @@ namespace trav::app
             double exposure = sim::CameraOptions{}.exposure;
             std::string white_balance;  ///< "R,G,B" gains; empty: neutral
             std::string time_of_day = sim::toString(sim::SimulationOptions{}.time_of_day);
+            FlagNames flags;  ///< which flag sets which field of sim::SimulationOptions, for validate()'s messages
         };
 
         std::string scenarioNames()
@@ -91,29 +93,29 @@ namespace trav::app
             "simulate", "simulate an off-road drive (LiDAR, camera, poses, ground truth) in the trav-drive/1 format");
         command->add_option("--scenario", cli->scenario, "one of: " + scenarioNames())->capture_default_str();
         command->add_option("--seed", cli->seed, "world, route and sensor noise seed")->capture_default_str();
-        command->add_option("--frames", cli->frames, "LiDAR sweeps (one camera image each)")->capture_default_str();
-        command->add_option("--lidar-rate", cli->lidar_rate_hz, "LiDAR sweeps per second [Hz]")->capture_default_str();
+        addFieldOption(*command, cli->flags, "--frames", "frames", cli->frames, "LiDAR sweeps (one camera image each)")->capture_default_str();
+        addFieldOption(*command, cli->flags, "--lidar-rate", "lidar_rate_hz", cli->lidar_rate_hz, "LiDAR sweeps per second [Hz]")->capture_default_str();
         command->add_option("--out", cli->out, "drive folder to create (must not exist or be empty)")->required();
         command->add_flag("--odometry-drift", cli->odometry_drift,
                           "poses.csv drifts from the true poses (rendering and ground truth use the truth)");
-        command->add_option("--lidar-beams", cli->lidar_beams, "LiDAR rings (1..128)")->capture_default_str();
-        command->add_option("--lidar-elevation", cli->lidar_elevation,
+        addFieldOption(*command, cli->flags, "--lidar-beams", "lidar.beams", cli->lidar_beams, "LiDAR rings (1..128)")->capture_default_str();
+        addFieldOption(*command, cli->flags, "--lidar-elevation", "lidar.min_elevation_deg / max_elevation_deg", cli->lidar_elevation,
                             "lowest and highest beam MIN,MAX [deg] (default " +
                                 std::to_string(sim::LidarOptions{}.min_elevation_deg) + "," +
                                 std::to_string(sim::LidarOptions{}.max_elevation_deg) + ")");
         command->add_option("--lidar-height", cli->lidar_height, "LiDAR mounting height above the ground [m]")
             ->capture_default_str();
-        command->add_option("--camera-fov", cli->camera_fov,
+        addFieldOption(*command, cli->flags, "--camera-fov", "camera field of view", cli->camera_fov,
                             "camera's horizontal field of view [deg] (default: focal length " +
                                 std::to_string(sim::CameraOptions{}.fx) + " px)");
-        command->add_option("--exposure", cli->exposure,
+        addFieldOption(*command, cli->flags, "--exposure", "camera.exposure", cli->exposure,
                             "camera exposure, a factor on the scenario's (0.1: dusk, 2: overexposed)")
             ->capture_default_str();
-        command->add_option("--white-balance", cli->white_balance,
+        addFieldOption(*command, cli->flags, "--white-balance", "camera.white_balance", cli->white_balance,
                             "camera gains of the R,G,B channels (default 1,1,1; 1.3,1,0.7: warm)");
         command->add_option("--time-of-day", cli->time_of_day,
                             "day (the scenario's light), dusk (low orange sun) or night (moonlight and headlights)")
             ->capture_default_str();
-        command->callback([cli, &run] { run = [cli] { return runSimulate(*cli); }; });
+        command->callback([cli, &run] { run = [cli] { return cli->flags.explainErrorsOf([&] { return runSimulate(*cli); }); }; });
     }
 }  // namespace trav::app

@@ -12,9 +12,9 @@ namespace trav::plugin
     {
         std::ostringstream why;
         if (!std::isfinite(weight) || weight < 0.0)
-            why << "cost weight must be finite and >= 0, got " << weight;
+            why << "weight: must be finite and >= 0, got " << weight;
         else if (!(min_probability > 0.0 && min_probability < 1.0))
-            why << "cost min_probability must lie in (0, 1), got " << min_probability;
+            why << "min_probability: must lie in (0, 1), got " << min_probability;
         return why.str();
     }
 

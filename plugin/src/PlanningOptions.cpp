@@ -10,20 +10,20 @@ namespace trav::plugin
     std::string PlanningOptions::validate() const
     {
         if (std::string why = footprint.validate(); !why.empty())
-            return why;
+            return "footprint." + why;
         if (std::string why = cost.validate(); !why.empty())
-            return why;
+            return "cost." + why;
         std::ostringstream why;
         if (!std::isfinite(turning_radius) || turning_radius <= 0.0)
-            why << "turning_radius must be finite and > 0 [m], got " << turning_radius;
+            why << "turning_radius: must be finite and > 0 [m], got " << turning_radius;
         else if (!(unknown_probability >= 0.0 && unknown_probability <= 1.0))
-            why << "unknown_probability must lie in [0, 1], got " << unknown_probability;
+            why << "unknown_probability: must lie in [0, 1], got " << unknown_probability;
         else if (!(lethal_probability >= 0.0 && lethal_probability <= 1.0))
-            why << "lethal_probability must lie in [0, 1], got " << lethal_probability;
+            why << "lethal_probability: must lie in [0, 1], got " << lethal_probability;
         else if (!std::isfinite(integration_step) || integration_step < 0.0)
-            why << "integration_step must be finite and >= 0 [m] (0 = a quarter cell), got " << integration_step;
+            why << "integration_step: must be finite and >= 0 [m] (0 = a quarter cell), got " << integration_step;
         else if (!std::isfinite(check_step) || check_step < 0.0)
-            why << "check_step must be finite and >= 0 [m] (0 = half a cell), got " << check_step;
+            why << "check_step: must be finite and >= 0 [m] (0 = half a cell), got " << check_step;
         return why.str();
     }
 

@@ -11,11 +11,11 @@ namespace trav::plugin
     {
         std::ostringstream why;
         if (!std::isfinite(length) || length <= 0.0)
-            why << "footprint length must be finite and > 0 [m], got " << length;
+            why << "length: must be finite and > 0 [m], got " << length;
         else if (!std::isfinite(width) || width <= 0.0)
-            why << "footprint width must be finite and > 0 [m], got " << width;
+            why << "width: must be finite and > 0 [m], got " << width;
         else if (!std::isfinite(rear_overhang) || rear_overhang < 0.0 || rear_overhang > length)
-            why << "footprint rear_overhang must lie in [0, length = " << length << "] [m], got " << rear_overhang;
+            why << "rear_overhang: must lie in [0, length = " << length << "] [m], got " << rear_overhang;
         return why.str();
     }
 
