@@ -3,7 +3,7 @@ if(NOT TRAV_BUILD_DEMOS)
 endif()
 # SECONDS: the longest suite (~330 s as one process under ASan): started first.
 trav_add_test(trav_cli_tests SECONDS 300
-  SOURCES CliTest.cpp BenchmarkRunnerTest.cpp InterruptionTest.cpp
+  SOURCES CliTest.cpp BenchmarkRunnerTest.cpp
   LIBS trav_app trav::io)
 target_compile_definitions(trav_cli_tests PRIVATE TRAV_CLI="$<TARGET_FILE:trav>"
   TRAV_EMBED_EXAMPLE="$<TARGET_FILE:trav_embed_example>")

@@ -324,33 +324,6 @@ namespace trav
         for (const char *file : {"model.yaml", "weights.pt", "prototypes.json"})
             EXPECT_TRUE(fs::exists(dir / "model" / file)) << file;
 
-        // The same training as a data-parallel job of 2 local ranks (Gloo over loopback), resumed for a second
-        // epoch the same way; trav run loads its model like any other.
-        outcome = runCommand("train --nproc 2 --data " + path("data") + " --config " + path("tiny.yaml") + " --out " +
-                             path("model_ddp"));
-        ASSERT_EQ(outcome.exit_code, 0) << outcome.output;
-        EXPECT_NE(outcome.output.find("rank 0 of 2"), std::string::npos) << outcome.output;
-        EXPECT_NE(outcome.output.find("rank 1 of 2"), std::string::npos) << outcome.output;
-        std::string two_epochs = "training: {epochs: 2, batch_size: 2, learning_rate: 1.0e-3, max_steps_per_epoch: 3, seed: 3}\n";
-        {
-            std::ifstream tiny(path("tiny.yaml"));
-            std::string line, text;
-            while (std::getline(tiny, line))
-                text += (line.rfind("training:", 0) == 0 ? two_epochs : line + "\n");
-            std::ofstream(path("tiny2.yaml")) << text;
-        }
-        outcome = runCommand("train --nproc 2 --resume --data " + path("data") + " --config " + path("tiny2.yaml") +
-                             " --out " + path("model_ddp"));
-        ASSERT_EQ(outcome.exit_code, 0) << outcome.output;
-        EXPECT_NE(outcome.output.find("trained 2 epochs"), std::string::npos) << outcome.output;
-        outcome = runCommand("run --drive " + path("drive") + " --model " + path("model_ddp") + " --out " +
-                             path("adaptive_ddp"));
-        ASSERT_EQ(outcome.exit_code, 0) << outcome.output;
-        outcome = runCommand("train --nproc 2 --backend nccl --data " + path("data") + " --config " + path("tiny.yaml") +
-                             " --out " + path("model_nccl"));  // CPU tensors: Gloo's, not NCCL's
-        EXPECT_EQ(outcome.exit_code, 2) << outcome.output;
-        EXPECT_NE(outcome.output.find("nccl"), std::string::npos) << outcome.output;
-        EXPECT_FALSE(fs::exists(dir / "model_nccl"));
 
         outcome = runCommand("run --drive " + path("drive") + " --model " + path("model") + " --out " + path("adaptive") +
                              " --plan 30,0 --plan-time 0.2");

@@ -1,6 +1,7 @@
-// Faults from outside (docs/RELIABILITY.md, "Interruption" and "All or nothing"): SIGINT / SIGTERM stop a command
-// at its next progress step with exit 130 and nothing left behind; kill -9 leaves only the hidden staging folder,
-// which the next command writing the same --out removes; a data-parallel `trav train --nproc 2` stops all its ranks.
+// trav as processes (docs/RELIABILITY.md, "Interruption" and "All or nothing"; README "Training on several GPUs or
+// machines"): SIGINT / SIGTERM stop a command at its next progress step with exit 130 and nothing left behind;
+// kill -9 leaves only the hidden staging folder, which the next command writing the same --out removes; a full disk
+// is an error naming the file; `trav train --nproc 2` trains, resumes and stops as a job of 2 local ranks.
 #include "CliRunner.h"
 
 #include <gtest/gtest.h>
@@ -23,7 +24,6 @@
 
 extern char **environ;
 
-#ifdef TRAV_HAVE_PERCEPTION
 namespace trav
 {
     namespace
@@ -210,7 +210,6 @@ namespace trav
         outcome = runTravWithFileSizeLimit({"bev", "--drive", at("drive"), "--out", at("full_bev")}, 20 * 1024);
         EXPECT_EQ(outcome.exit_code, 2) << outcome.output;
         expectNothingLeft("full_bev");
-#ifdef TRAV_HAVE_LEARNING
         outcome = test::runTrav("bev --drive " + at("drive") + " --out " + at("data"));
         ASSERT_EQ(outcome.exit_code, 0) << outcome.output;
         std::ofstream(at("tiny.yaml"))
@@ -234,10 +233,52 @@ namespace trav
         outcome = runTravWithFileSizeLimit({"eval", "--drive", at("drive"), "--pred", at("run")}, 1024);
         EXPECT_EQ(outcome.exit_code, 2) << outcome.output;
         EXPECT_FALSE(fs::exists(scratch.dir / "run" / "eval")) << "no half-written evaluation";
-#endif
     }
 
-#ifdef TRAV_HAVE_LEARNING
+    TEST(DistributedCli, TrainsResumesAndRunsAsAJobOfTwoLocalRanks)
+    {
+        const Scratch scratch;
+        const auto path = [&](const std::string &name) { return (scratch.dir / name).string(); };
+        test::CliOutcome outcome =
+            test::runTrav("simulate --scenario offroad-summer --seed 4 --frames 12 --lidar-beams 32 --out " + path("drive"));
+        ASSERT_EQ(outcome.exit_code, 0) << outcome.output;
+        outcome = test::runTrav("bev --drive " + path("drive") + " --out " + path("data"));
+        ASSERT_EQ(outcome.exit_code, 0) << outcome.output;
+        std::ofstream(path("tiny.yaml"))
+            << "network: {backbone: resnet18, input_channels: rgb, feature_dim: 8, base_width: 4, bev_rows: 300,"
+               " bev_cols: 300, resolution: 0.2}\n"
+               "loss: {cluster_counts: [4, 8], queue_capacity: 512, pixels_per_class: 64, recluster_every_steps: 2,"
+               " warmup_epochs: 1}\n"
+               "training: {epochs: 1, batch_size: 2, learning_rate: 1.0e-3, max_steps_per_epoch: 3, seed: 3}\n";
+        // The same training as a data-parallel job of 2 local ranks (Gloo over loopback), resumed for a second
+        // epoch the same way; trav run loads its model like any other.
+        outcome = test::runTrav("train --nproc 2 --data " + path("data") + " --config " + path("tiny.yaml") + " --out " +
+                             path("model_ddp"));
+        ASSERT_EQ(outcome.exit_code, 0) << outcome.output;
+        EXPECT_NE(outcome.output.find("rank 0 of 2"), std::string::npos) << outcome.output;
+        EXPECT_NE(outcome.output.find("rank 1 of 2"), std::string::npos) << outcome.output;
+        std::string two_epochs = "training: {epochs: 2, batch_size: 2, learning_rate: 1.0e-3, max_steps_per_epoch: 3, seed: 3}\n";
+        {
+            std::ifstream tiny(path("tiny.yaml"));
+            std::string line, text;
+            while (std::getline(tiny, line))
+                text += (line.rfind("training:", 0) == 0 ? two_epochs : line + "\n");
+            std::ofstream(path("tiny2.yaml")) << text;
+        }
+        outcome = test::runTrav("train --nproc 2 --resume --data " + path("data") + " --config " + path("tiny2.yaml") +
+                             " --out " + path("model_ddp"));
+        ASSERT_EQ(outcome.exit_code, 0) << outcome.output;
+        EXPECT_NE(outcome.output.find("trained 2 epochs"), std::string::npos) << outcome.output;
+        outcome = test::runTrav("run --drive " + path("drive") + " --model " + path("model_ddp") + " --out " +
+                             path("adaptive_ddp"));
+        ASSERT_EQ(outcome.exit_code, 0) << outcome.output;
+        outcome = test::runTrav("train --nproc 2 --backend nccl --data " + path("data") + " --config " + path("tiny.yaml") +
+                             " --out " + path("model_nccl"));  // CPU tensors: Gloo's, not NCCL's
+        EXPECT_EQ(outcome.exit_code, 2) << outcome.output;
+        EXPECT_NE(outcome.output.find("nccl"), std::string::npos) << outcome.output;
+        EXPECT_FALSE(fs::exists(scratch.dir / "model_nccl"));
+    }
+
     TEST(Interruption, SigtermToADataParallelTrainingStopsEveryRank)
     {
         const Scratch scratch;
@@ -275,6 +316,4 @@ namespace trav
         EXPECT_FALSE(fs::exists(out));
         EXPECT_TRUE(waitFor([&] { return !fs::exists(staging); }, 20.0)) << staging << " stayed";
     }
-#endif
 }  // namespace trav
-#endif
