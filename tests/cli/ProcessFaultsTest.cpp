@@ -31,15 +31,22 @@ namespace trav
         namespace fs = std::filesystem;
         using Clock = std::chrono::steady_clock;
 
+        /// execv's view of `words` (which must outlive it).
+        std::vector<char *> argvOf(std::vector<std::string> &words)
+        {
+            std::vector<char *> argv;
+            for (std::string &w : words)
+                argv.push_back(w.data());
+            argv.push_back(nullptr);
+            return argv;
+        }
+
         /// trav with `arguments`, its output discarded; returns its pid.
         pid_t startTrav(const std::vector<std::string> &arguments)
         {
             std::vector<std::string> words{TRAV_CLI};
             words.insert(words.end(), arguments.begin(), arguments.end());
-            std::vector<char *> argv;
-            for (std::string &w : words)
-                argv.push_back(w.data());
-            argv.push_back(nullptr);
+            std::vector<char *> argv = argvOf(words);
             posix_spawn_file_actions_t files;
             posix_spawn_file_actions_init(&files);
             posix_spawn_file_actions_addopen(&files, STDOUT_FILENO, "/dev/null", O_WRONLY, 0);
@@ -57,10 +64,7 @@ namespace trav
             const std::string log = (fs::temp_directory_path() / ("trav_fsize_" + std::to_string(::getpid()) + ".log")).string();
             std::vector<std::string> words{TRAV_CLI};
             words.insert(words.end(), arguments.begin(), arguments.end());
-            std::vector<char *> argv;
-            for (std::string &w : words)
-                argv.push_back(w.data());
-            argv.push_back(nullptr);
+            std::vector<char *> argv = argvOf(words);
             const pid_t pid = ::fork();
             if (pid == 0)
             {
@@ -142,6 +146,28 @@ namespace trav
             fs::path dir;
         };
 
+        /// A tiny network (RGB, base width 4, D 8: seconds to train) with this `training:` section.
+        std::string tinyConfig(const std::string &training)
+        {
+            return "network: {backbone: resnet18, input_channels: rgb, feature_dim: 8, base_width: 4, bev_rows: 300,"
+                   " bev_cols: 300, resolution: 0.2}\n"
+                   "loss: {cluster_counts: [2, 4], queue_capacity: 256, pixels_per_class: 32, warmup_epochs: 1}\n"
+                   "training: " + training + "\n";
+        }
+
+        /// Simulates `frames` sweeps into <dir>/drive and builds <dir>/data from them; false (with a failure) if not.
+        bool writeDriveAndDataset(const fs::path &dir, int frames)
+        {
+            const test::CliOutcome simulated = test::runTrav("simulate --scenario offroad-summer --seed 4 --frames " +
+                                                             std::to_string(frames) + " --lidar-beams 16 --out " +
+                                                             (dir / "drive").string());
+            EXPECT_EQ(simulated.exit_code, 0) << simulated.output;
+            const test::CliOutcome built = test::runTrav("bev --drive " + (dir / "drive").string() + " --out " +
+                                                         (dir / "data").string());
+            EXPECT_EQ(built.exit_code, 0) << built.output;
+            return simulated.exit_code == 0 && built.exit_code == 0;
+        }
+
         const std::vector<std::string> kLongDrive{"simulate", "--scenario", "offroad-summer", "--seed", "3",
                                                   "--frames", "5000", "--lidar-beams", "16", "--out"};
     }  // namespace
@@ -205,18 +231,12 @@ namespace trav
         EXPECT_NE(outcome.output.find(".full_drive.partial-"), std::string::npos) << outcome.output;  // names the file
         expectNothingLeft("full_drive");
 
-        outcome = test::runTrav("simulate --scenario offroad-summer --seed 4 --frames 12 --lidar-beams 16 --out " + at("drive"));
-        ASSERT_EQ(outcome.exit_code, 0) << outcome.output;
+        ASSERT_TRUE(writeDriveAndDataset(scratch.dir, 12));
         outcome = runTravWithFileSizeLimit({"bev", "--drive", at("drive"), "--out", at("full_bev")}, 20 * 1024);
         EXPECT_EQ(outcome.exit_code, 2) << outcome.output;
         expectNothingLeft("full_bev");
-        outcome = test::runTrav("bev --drive " + at("drive") + " --out " + at("data"));
-        ASSERT_EQ(outcome.exit_code, 0) << outcome.output;
         std::ofstream(at("tiny.yaml"))
-            << "network: {backbone: resnet18, input_channels: rgb, feature_dim: 8, base_width: 4, bev_rows: 300,"
-               " bev_cols: 300, resolution: 0.2}\n"
-               "loss: {cluster_counts: [2, 4], queue_capacity: 256, pixels_per_class: 32, warmup_epochs: 1}\n"
-               "training: {epochs: 1, batch_size: 2, learning_rate: 1.0e-3, max_steps_per_epoch: 1, seed: 3}\n";
+            << tinyConfig("{epochs: 1, batch_size: 2, learning_rate: 1.0e-3, max_steps_per_epoch: 1, seed: 3}");
         outcome = runTravWithFileSizeLimit({"train", "--data", at("data"), "--config", at("tiny.yaml"), "--out",
                                             at("full_model")}, 8 * 1024);
         EXPECT_EQ(outcome.exit_code, 2) << outcome.output;
@@ -239,32 +259,18 @@ namespace trav
     {
         const Scratch scratch;
         const auto path = [&](const std::string &name) { return (scratch.dir / name).string(); };
-        test::CliOutcome outcome =
-            test::runTrav("simulate --scenario offroad-summer --seed 4 --frames 12 --lidar-beams 32 --out " + path("drive"));
-        ASSERT_EQ(outcome.exit_code, 0) << outcome.output;
-        outcome = test::runTrav("bev --drive " + path("drive") + " --out " + path("data"));
-        ASSERT_EQ(outcome.exit_code, 0) << outcome.output;
+        ASSERT_TRUE(writeDriveAndDataset(scratch.dir, 12));
         std::ofstream(path("tiny.yaml"))
-            << "network: {backbone: resnet18, input_channels: rgb, feature_dim: 8, base_width: 4, bev_rows: 300,"
-               " bev_cols: 300, resolution: 0.2}\n"
-               "loss: {cluster_counts: [4, 8], queue_capacity: 512, pixels_per_class: 64, recluster_every_steps: 2,"
-               " warmup_epochs: 1}\n"
-               "training: {epochs: 1, batch_size: 2, learning_rate: 1.0e-3, max_steps_per_epoch: 3, seed: 3}\n";
+            << tinyConfig("{epochs: 1, batch_size: 2, learning_rate: 1.0e-3, max_steps_per_epoch: 3, seed: 3}");
         // The same training as a data-parallel job of 2 local ranks (Gloo over loopback), resumed for a second
         // epoch the same way; trav run loads its model like any other.
-        outcome = test::runTrav("train --nproc 2 --data " + path("data") + " --config " + path("tiny.yaml") + " --out " +
+        test::CliOutcome outcome = test::runTrav("train --nproc 2 --data " + path("data") + " --config " + path("tiny.yaml") + " --out " +
                              path("model_ddp"));
         ASSERT_EQ(outcome.exit_code, 0) << outcome.output;
         EXPECT_NE(outcome.output.find("rank 0 of 2"), std::string::npos) << outcome.output;
         EXPECT_NE(outcome.output.find("rank 1 of 2"), std::string::npos) << outcome.output;
-        std::string two_epochs = "training: {epochs: 2, batch_size: 2, learning_rate: 1.0e-3, max_steps_per_epoch: 3, seed: 3}\n";
-        {
-            std::ifstream tiny(path("tiny.yaml"));
-            std::string line, text;
-            while (std::getline(tiny, line))
-                text += (line.rfind("training:", 0) == 0 ? two_epochs : line + "\n");
-            std::ofstream(path("tiny2.yaml")) << text;
-        }
+        std::ofstream(path("tiny2.yaml"))
+            << tinyConfig("{epochs: 2, batch_size: 2, learning_rate: 1.0e-3, max_steps_per_epoch: 3, seed: 3}");
         outcome = test::runTrav("train --nproc 2 --resume --data " + path("data") + " --config " + path("tiny2.yaml") +
                              " --out " + path("model_ddp"));
         ASSERT_EQ(outcome.exit_code, 0) << outcome.output;
@@ -283,16 +289,8 @@ namespace trav
     {
         const Scratch scratch;
         const auto at = [&](const std::string &name) { return (scratch.dir / name).string(); };
-        test::CliOutcome made =
-            test::runTrav("simulate --scenario offroad-summer --seed 4 --frames 8 --lidar-beams 16 --out " + at("drive"));
-        ASSERT_EQ(made.exit_code, 0) << made.output;
-        made = test::runTrav("bev --drive " + at("drive") + " --out " + at("data"));
-        ASSERT_EQ(made.exit_code, 0) << made.output;
-        std::ofstream(at("long.yaml"))
-            << "network: {backbone: resnet18, input_channels: rgb, feature_dim: 8, base_width: 4, bev_rows: 300,"
-               " bev_cols: 300, resolution: 0.2}\n"
-               "loss: {cluster_counts: [2, 4], queue_capacity: 256, pixels_per_class: 32, warmup_epochs: 1}\n"
-               "training: {epochs: 100000, batch_size: 1, learning_rate: 1.0e-3, seed: 3}\n";
+        ASSERT_TRUE(writeDriveAndDataset(scratch.dir, 8));
+        std::ofstream(at("long.yaml")) << tinyConfig("{epochs: 100000, batch_size: 1, learning_rate: 1.0e-3, seed: 3}");
         const fs::path out = scratch.dir / "model";
         const pid_t launcher = startTrav({"train", "--nproc", "2", "--data", at("data"), "--config", at("long.yaml"),
                                           "--out", out.string()});
