@@ -105,7 +105,7 @@ namespace trav::planners
     /// | heuristic_weight | 1.5 | weight (>= 1) of the heuristic in the search order |
     /// | acceptance_factor | 1.2 | (>= 1) how far above the smallest open key a goal connection may be and end the search |
     /// | use_obstacle_heuristic | true | use the cost-aware 2D grid heuristic |
-    /// | obstacle_heuristic_downsample | 2 | grid cells merged per 2D-heuristic cell along x and y (1..8) |
+    /// | obstacle_heuristic_downsample | 1 | grid cells merged per 2D-heuristic cell along x and y (1..8); merging hides one-cell walls and gaps (a small robot's doorways): 2 made indoor queries up to 13x slower, docs/BENCHMARKS.md |
     /// | analytic_expansion_ratio | 3.5 | (> 0) larger = analytic expansion tried more often |
     /// | use_primitive_tables | true | use the precomputed primitive fast paths below when the objective / motion validator offer them |
     ///
@@ -266,7 +266,7 @@ namespace trav::planners
         double heuristic_weight_ = 1.5;
         double acceptance_factor_ = 1.2;
         bool use_obstacle_heuristic_ = true;
-        unsigned int obstacle_heuristic_downsample_ = 2;
+        unsigned int obstacle_heuristic_downsample_ = 1;
         double analytic_expansion_ratio_ = 3.5;
         bool use_primitive_tables_ = true;
 
