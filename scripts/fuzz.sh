@@ -5,6 +5,7 @@
 #   scripts/fuzz.sh                    every harness, 10 s each
 #   scripts/fuzz.sh 60 pcd map_yaml    the named harnesses, 60 s each
 #   TRAV_FUZZ_RUNS=1000000 scripts/fuzz.sh    a number of executions each instead of a time (the long run)
+#   TRAV_FUZZ_RUNS=2000 TRAV_FUZZ_SEED=1 scripts/fuzz.sh    what CI runs: the same inputs every time
 #
 # A finding (a crash, a sanitizer report, an exception other than trav::InputError, a 10 s input, 4 GiB of
 # memory) stops its harness and leaves the input in build/fuzz/findings/<harness>/: make it a regression test.
@@ -14,7 +15,7 @@ cd "$(dirname "$0")/.."
 ROOT=$(pwd)
 JOBS=${TRAV_JOBS:-$(nproc)}
 if [ "${1:-}" = "-h" ] || [ "${1:-}" = "--help" ]; then
-  sed -n '2,12p' "$0" | sed 's/^# \{0,1\}//'
+  sed -n '2,13p' "$0" | sed 's/^# \{0,1\}//'
   exit 0
 fi
 SECONDS_EACH=10
@@ -45,8 +46,9 @@ cmake --build "$BUILD" -j "$JOBS" --target "${targets[@]}"
 export ASAN_OPTIONS=detect_leaks=1:allocator_may_return_null=0 UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1
 limit=(-max_total_time="$SECONDS_EACH")
 [ -n "${TRAV_FUZZ_RUNS:-}" ] && limit=(-runs="$TRAV_FUZZ_RUNS")
+[ -n "${TRAV_FUZZ_SEED:-}" ] && limit+=(-seed="$TRAV_FUZZ_SEED")
 failed=0
-printf '%-14s %12s %8s  %s\n' harness executions seconds result
+printf '%-20s %12s %8s  %s\n' harness executions seconds result
 for name in "${HARNESSES[@]}"; do
   work=$BUILD/corpus/$name
   findings=$BUILD/findings/$name
@@ -62,6 +64,6 @@ for name in "${HARNESSES[@]}"; do
     failed=1
   fi
   runs=$(sed -n 's/^stat::number_of_executed_units: *//p' "$log" | tail -1)
-  printf '%-14s %12s %8s  %s\n' "$name" "${runs:-?}" "$(( $(date +%s) - start ))" "$result"
+  printf '%-20s %12s %8s  %s\n' "$name" "${runs:-?}" "$(( $(date +%s) - start ))" "$result"
 done
 exit $failed

@@ -8,6 +8,7 @@ PACKAGES=(
   libeigen3-dev libompl-dev libopencv-dev libyaml-cpp-dev nlohmann-json3-dev libcli11-dev
   libpcl-dev liboctomap-dev libtorch-dev libgloo-dev
   libgtest-dev libgmock-dev libbenchmark-dev
+  clang libclang-rt-14-dev
   libopenblas0-openmp
 )
 

@@ -55,5 +55,9 @@ if [ "$QUICK" -eq 0 ]; then
   build_and_test tsan "Concurrent|Thread|CostLayer|LiveLayer" -DCMAKE_BUILD_TYPE=RelWithDebInfo -DTRAV_TSAN=ON \
     -DTRAV_BUILD_BENCHMARKS=OFF -DTRAV_BUILD_DEMOS=OFF -DTRAV_INSTALL_TEST=OFF \
     "-DTRAV_TEST_DIRS=core;curves;plugin;planners;live"
+  # Every loader's libFuzzer harness (clang, ASan + UBSan) on its seed corpus plus 2000 mutations of a fixed seed:
+  # the same inputs every run (scripts/fuzz.sh; the long runs are recorded in docs/RELIABILITY.md).
+  echo "=== trav tests: fuzz ==="
+  TRAV_FUZZ_RUNS=2000 TRAV_FUZZ_SEED=1 bash scripts/fuzz.sh
 fi
 echo "=== trav tests: all passed ==="

@@ -8,6 +8,7 @@
 #include <pcl/io/pcd_io.h>
 
 #include <algorithm>
+#include <array>
 #include <cctype>
 #include <cmath>
 #include <cstdint>
@@ -15,6 +16,7 @@
 #include <filesystem>
 #include <fstream>
 #include <limits>
+#include <set>
 #include <sstream>
 
 namespace trav::drive::detail
@@ -87,6 +89,21 @@ namespace trav::drive::detail
                 header.data = words.empty() ? "" : words[0];
         }
 
+        /// PCL matches header keywords by their first letters and crashes on some lines it half-recognises (a fuzz
+        /// finding: "WI.7"), so a header is read only when every line is one of PCD v0.7's keywords, each once.
+        void requireKnownKeyword(const std::string &path, const std::string &keyword, std::set<std::string> &seen)
+        {
+            static constexpr std::array<const char *, 10> kKeywords = {
+                "VERSION", "FIELDS", "SIZE", "TYPE", "COUNT", "WIDTH", "HEIGHT", "VIEWPOINT", "POINTS", "DATA"};
+            if (std::find_if(kKeywords.begin(), kKeywords.end(), [&](const char *k) { return keyword == k; }) ==
+                kKeywords.end())
+                failCorrupt(path, "unknown header line '" + keyword.substr(0, 40) +
+                                      "' (PCD v0.7: VERSION, FIELDS, SIZE, TYPE, COUNT, WIDTH, HEIGHT, VIEWPOINT, "
+                                      "POINTS, DATA)");
+            if (!seen.insert(keyword).second)
+                failCorrupt(path, "its header has " + keyword + " twice");
+        }
+
         PcdHeader readHeaderLines(const std::string &path)
         {
             std::error_code error;
@@ -96,6 +113,7 @@ namespace trav::drive::detail
             if (!in)
                 throw InputError(path + ": cannot read the sweep file");
             PcdHeader header;
+            std::set<std::string> seen;
             std::string text;
             for (std::size_t line = 0; line < kMaxHeaderLines && std::getline(in, text); ++line)
             {
@@ -103,6 +121,7 @@ namespace trav::drive::detail
                 std::string keyword;
                 if (!(words >> keyword) || keyword[0] == '#')
                     continue;
+                requireKnownKeyword(path, keyword, seen);
                 storeHeaderLine(path, keyword, wordsAfterKeyword(words), header);
                 if (keyword == "DATA")
                 {

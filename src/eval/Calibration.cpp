@@ -2,6 +2,7 @@
 
 #include "trav/core/Error.h"
 #include "trav/core/InputLimits.h"
+#include "../common/JsonFields.h"
 
 #include <nlohmann/json.hpp>
 
@@ -121,8 +122,9 @@ namespace trav::eval
             if (code > 0 && calibration.probability[code] < calibration.probability[code - 1])
                 throw InputError(path + ": probability[" + std::to_string(code) + "]: decreases (a calibration is monotone)");
         }
-        calibration.positives = json.value("positives", std::uint64_t{0});
-        calibration.negatives = json.value("negatives", std::uint64_t{0});
+        for (auto [name, count] : {std::pair{"positives", &calibration.positives}, std::pair{"negatives", &calibration.negatives}})
+            if (json.contains(name))
+                *count = static_cast<std::uint64_t>(json_fields::integer<std::int64_t>(json.at(name), path, name, 0));
         return calibration;
     }
 }  // namespace trav::eval

@@ -41,6 +41,7 @@ add_library(trav_learning
   Trainer.cpp
   ValidationScore.cpp
   ModelFiles.cpp
+  ModelConfigFile.cpp
   LossCurve.cpp
   TrainingSteps.cpp
   AutoencoderTraining.cpp

@@ -6,7 +6,6 @@
 #include "AtomicWrite.h"
 #include "FileHash.h"
 #include "ModelFileParts.h"
-#include "../common/YamlFile.h"
 
 #include "trav/core/Error.h"
 
@@ -154,34 +153,6 @@ namespace trav::learning
         writeTextAtomically((fs::path(dir) / kModelConfigFile).string(), std::string(yaml.c_str()) + "\n");
     }
 
-    YAML::Node readModelFile(const std::string &dir, const char *format, std::string &file)
-    {
-        file = (fs::path(dir) / kModelConfigFile).string();
-        if (!fs::is_regular_file(file))
-            throw InputError(file + ": missing (not a trav model folder)");
-        const YAML::Node root = yaml_file::load(file, file);
-        if (!root.IsMap())
-            throw InputError(file + ": not a YAML map");
-        const auto found = modelField<std::string>(root, "format", file);
-        if (found != format)
-            throw InputError(file + ": format '" + found + "' is not " + format);
-        return root;
-    }
-
-    NetworkConfig readNetworkFields(const YAML::Node &root, const std::string &file)
-    {
-        NetworkConfig config;
-        config.backbone = parseBackbone(modelField<std::string>(root, "backbone", file), file + ": backbone");
-        config.channels = parseInputChannels(modelField<std::string>(root, "input_channels", file), file + ": input_channels");
-        config.feature_dim = modelField<int>(root, "feature_dim", file);
-        config.base_width = modelField<int>(root, "base_width", file);
-        config.bev_rows = modelField<int>(root, "bev_rows", file);
-        config.bev_cols = modelField<int>(root, "bev_cols", file);
-        config.resolution = modelField<double>(root, "resolution", file);
-        throwIfInvalid(config, file);
-        return config;
-    }
-
     void loadWeights(torch::nn::Module &module, const std::string &dir, const YAML::Node &root, const std::string &file)
     {
         const std::string weights = (fs::path(dir) / kModelWeightsFile).string();
@@ -193,12 +164,6 @@ namespace trav::learning
     void saveModel(TraversabilityNet &net, const std::string &dir)
     {
         writeModelFolder(*net, dir, kModelFormat, "trav traversability model (trav::learning)", net->config());
-    }
-
-    NetworkConfig readModelConfig(const std::string &dir)
-    {
-        std::string file;
-        return readNetworkFields(readModelFile(dir, kModelFormat, file), file);
     }
 
     TraversabilityNet loadNetwork(const std::string &dir, const c10::Device &device)

@@ -10,7 +10,6 @@ namespace trav::learning
     namespace
     {
         constexpr int kMaxCellsPerSide = 20000;
-        constexpr int kMaxFeatureDim = 4096;
         constexpr int kMaxBaseWidth = 512;
 
         template <typename T>

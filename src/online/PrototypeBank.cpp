@@ -2,8 +2,10 @@
 
 #include "trav/core/Error.h"
 #include "trav/core/InputLimits.h"
+#include "trav/learning/NetworkConfig.h"
 
 #include "SimilarityKernel.h"
+#include "../common/JsonFields.h"
 
 #include <ATen/ATen.h>
 #include <ATen/Parallel.h>
@@ -393,7 +395,9 @@ namespace trav::online
         const nlohmann::json json = parseBankFile(path);
         try
         {
-            const int dimension = json.at("dimension").get<int>();
+            namespace field = json_fields;
+            const int dimension = field::integer<int>(json.at("dimension"), path, "dimension", 1,
+                                                             learning::kMaxFeatureDim);
             PrototypeBankOptions options;
             if (override_options)
                 options = *override_options;
@@ -401,33 +405,39 @@ namespace trav::online
             {
                 const nlohmann::json &stored = json.at("options");
                 options.mode = parsePrototypeMode(stored.at("mode").get<std::string>());
-                options.new_prototype_similarity = stored.at("new_prototype_similarity").get<double>();
-                options.momentum = stored.at("momentum").get<double>();
-                options.capacity = stored.at("capacity").get<int>();
-                options.min_support = stored.value("min_support", PrototypeBankOptions{}.min_support);  // older banks: none
+                options.new_prototype_similarity =
+                    field::real(stored.at("new_prototype_similarity"), path, "options.new_prototype_similarity");
+                options.momentum = field::real(stored.at("momentum"), path, "options.momentum");
+                options.capacity = field::integer<int>(stored.at("capacity"), path, "options.capacity");
+                if (stored.contains("min_support"))  // older banks: none
+                    options.min_support =
+                        field::integer<std::int64_t>(stored.at("min_support"), path, "options.min_support");
                 if (const std::string problem = options.validate(); !problem.empty())
                     throw InputError(path + ": options." + problem);
             }
             const auto &rows = json.at("prototypes");
-            const auto counts = json.at("counts").get<std::vector<std::int64_t>>();
-            if (!rows.is_array() || rows.size() != counts.size())
+            const auto &counts = json.at("counts");
+            if (!rows.is_array() || !counts.is_array() || rows.size() != counts.size())
                 throw InputError(path + ": prototypes / counts: different lengths");
             if (rows.empty())
                 return PrototypeBank(dimension, options);
             std::vector<float> values;
+            std::vector<std::int64_t> stored_counts;
             for (std::size_t k = 0; k < rows.size(); ++k)
             {
-                const auto row = rows[k].get<std::vector<float>>();
-                if (static_cast<int>(row.size()) != dimension)
-                    throw InputError(path + ": prototypes[" + std::to_string(k) + "]: " + std::to_string(row.size()) +
-                                     " values, dimension is " + std::to_string(dimension));
-                values.insert(values.end(), row.begin(), row.end());
+                const std::string row_field = "prototypes[" + std::to_string(k) + "]";
+                if (!rows[k].is_array() || rows[k].size() != static_cast<std::size_t>(dimension))
+                    throw InputError(path + ": " + row_field + ": " +
+                                     (rows[k].is_array() ? std::to_string(rows[k].size()) + " values" : "not an array") +
+                                     ", dimension is " + std::to_string(dimension));
+                for (std::size_t d = 0; d < rows[k].size(); ++d)
+                    values.push_back(field::single(rows[k][d], path, row_field + "[" + std::to_string(d) + "]"));
+                // A stored count below 1 (an older writer's) still counts the prototype once.
+                stored_counts.push_back(std::max<std::int64_t>(
+                    1, field::integer<std::int64_t>(counts[k], path, "counts[" + std::to_string(k) + "]")));
             }
             const at::Tensor tensor =
                 at::from_blob(values.data(), {static_cast<std::int64_t>(rows.size()), dimension}, at::kFloat).clone();
-            std::vector<std::int64_t> stored_counts(counts.size());
-            std::transform(counts.begin(), counts.end(), stored_counts.begin(),
-                           [](std::int64_t count) { return std::max<std::int64_t>(1, count); });
             return PrototypeBank(tensor, stored_counts, options);
         }
         catch (const nlohmann::json::exception &e)

@@ -242,6 +242,14 @@ namespace trav::drive
         expectInputError([&] { drive.loadSweep(drive.frames()[0]); }, {path, "12000 bytes of binary data", "holds 100"});
         test::writeText(path, "FIELDS x y z\nSIZE 4 4 4\nTYPE F F F\nCOUNT 1 1 x\nWIDTH 1\nDATA ascii\n1 2 3\n");
         expectInputError([&] { drive.loadSweep(drive.frames()[0]); }, {path, "COUNT 'x'"});
+        // A libFuzzer finding (tests/fuzz, pcd): PCL matches keywords by prefix and segfaults on this header's
+        // "WI.7" line; only PCD v0.7's keywords, each once, reach PCL.
+        test::writeText(path, "# .PCD v0.7\nVERSION 01 1 1\nWI.7\nFIELDS x y z intensity\nSIZE 4 4 4 4\nTYPE F F F F\n"
+                              "COUNT 1 1 1 1\nWIDTH 2\nHEIGHD 1\nVIEWPOIM-NT 0 0 0 1 0 0 0\nPOINTS 2\nDATA ascii\n"
+                              "1 2 3 0.5\n4 5 nan 1\n");
+        expectInputError([&] { drive.loadSweep(drive.frames()[0]); }, {path, "unknown header line 'WI.7'"});
+        test::writeText(path, "FIELDS x y z\nSIZE 4 4 4\nTYPE F F F\nWIDTH 1\nWIDTH 1\nDATA ascii\n1 2 3\n");
+        expectInputError([&] { drive.loadSweep(drive.frames()[0]); }, {path, "WIDTH twice"});
     }
 
     TEST(DriveErrors, ImagesOfTheWrongSizeOrMissing)

@@ -74,10 +74,15 @@ namespace trav::eval
             decreasing += ", 0.1";
         std::ofstream(dir.file("decreasing.json")) << decreasing << "]}";
         std::ofstream(dir.file("broken.json")) << "{";
+        std::string counts = R"({"format": "trav-calibration/1", "positives": 1e30, "probability": [0.5)";
+        for (int i = 1; i < 255; ++i)
+            counts += ", 0.5";
+        std::ofstream(dir.file("counts.json")) << counts << "]}";
         const std::pair<const char *, const char *> cases[] = {{"format.json", "format"},
                                                                {"short.json", "255"},
                                                                {"decreasing.json", "probability[1]"},
                                                                {"broken.json", "not JSON"},
+                                                               {"counts.json", "positives"},
                                                                {"missing.json", "does not exist"}};
         for (const auto &[name, expected] : cases)
         {

@@ -15,20 +15,39 @@
 
 namespace trav::fuzz
 {
-    /// The scratch folder of this process: /tmp/trav-fuzz-<pid> (created on demand).
-    inline std::filesystem::path scratch()
+    /// The scratch folder of this process: <shm or tmp>/trav-fuzz-<pid>, created once and removed at exit. In
+    /// /dev/shm where there is one: every execution writes its input there, and a disk halves the rate.
+    inline const std::filesystem::path &scratch()
     {
-        const std::filesystem::path dir =
-            std::filesystem::temp_directory_path() / ("trav-fuzz-" + std::to_string(::getpid()));
-        std::filesystem::create_directories(dir);
-        return dir;
+        struct Folder
+        {
+            std::filesystem::path path;
+            Folder()
+            {
+                std::error_code error;
+                const std::filesystem::path shm = "/dev/shm";
+                const std::filesystem::path base =
+                    std::filesystem::is_directory(shm, error) ? shm : std::filesystem::temp_directory_path();
+                path = base / ("trav-fuzz-" + std::to_string(::getpid()));
+                std::filesystem::create_directories(path);
+            }
+            ~Folder()
+            {
+                std::error_code error;
+                std::filesystem::remove_all(path, error);
+            }
+        };
+        static const Folder folder;
+        return folder.path;
     }
 
     /// Writes `size` bytes to scratch()/name (creating its folders) and returns the path.
     inline std::string writeFile(const std::string &name, const std::uint8_t *data, std::size_t size)
     {
         const std::filesystem::path path = scratch() / name;
-        std::filesystem::create_directories(path.parent_path());
+        std::error_code error;
+        if (!std::filesystem::is_directory(path.parent_path(), error))
+            std::filesystem::create_directories(path.parent_path());
         std::ofstream(path, std::ios::binary | std::ios::trunc).write(reinterpret_cast<const char *>(data),
                                                                       static_cast<std::streamsize>(size));
         return path.string();
@@ -60,13 +79,15 @@ namespace trav::fuzz
         return pgm;
     }
 
-    /// A valid two-frame drive without sensors' data beside the fuzzed file: drive.yaml, frames.csv, poses.csv.
+    /// A valid two-frame drive without sensors' data beside the fuzzed file: drive.yaml (with per-frame ground truth
+    /// in gt/ and point labels in gt_points/), frames.csv, poses.csv.
     inline std::string driveYaml()
     {
         return "format: trav-drive/1\nname: fuzz\nvehicle:\n  wheelbase: 2.8\n  track_width: 1.6\n  wheel_width: 0.3\n"
                "  length: 4.5\n  width: 2\n  base_to_ground: 0\n  min_turning_radius: 5\nlidar:\n  folder: lidar\n"
                "  T_vehicle_lidar: [1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1, 1.8, 0, 0, 0, 1]\ncameras: []\n"
-               "frames: frames.csv\nposes: poses.csv\n";
+               "frames: frames.csv\nposes: poses.csv\ngt:\n  folder: gt\npoint_labels:\n  folder: gt_points\n"
+               "  traversable: [1]\n  non_traversable: [2]\n";
     }
     inline std::string framesCsv(const std::string &sweep = "lidar/000000.bin")
     {

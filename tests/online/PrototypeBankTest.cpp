@@ -363,7 +363,25 @@ namespace trav::online
             EXPECT_EQ(PrototypeBank::load(dir.file("bank.json"), fixed).options().mode, PrototypeMode::Fixed);
 
             std::ofstream(dir.file("broken.json")) << "{\"format\": \"trav-prototypes/1\", \"dimension\": 2, ";
-            for (const std::string name : {"broken.json", "missing.json"})
+            // Numbers beyond their field's type: a libFuzzer finding (tests/fuzz, prototypes_json) converted
+            // 5.3e19 into a long, undefined behaviour; now each is an error naming the field.
+            const std::string head = R"({"format": "trav-prototypes/1", "dimension": 2, "options": {"capacity": 10, )"
+                                     R"("mode": "adaptive", "momentum": 0.99, "new_prototype_similarity": 0.9, )";
+            std::ofstream(dir.file("support.json"))
+                << head << R"("min_support": 53330000000002178080}, "counts": [1], "prototypes": [[1, 0]]})";
+            std::ofstream(dir.file("value.json"))
+                << head << R"("min_support": 1}, "counts": [1], "prototypes": [[1e40, 0]]})";
+            std::ofstream(dir.file("count.json"))
+                << head << R"("min_support": 1}, "counts": [2.5], "prototypes": [[1, 0]]})";
+            std::ofstream(dir.file("dimension.json"))
+                << R"({"format": "trav-prototypes/1", "dimension": 1e12, "options": {}, "counts": [], "prototypes": []})";
+            const std::pair<const char *, const char *> cases[] = {{"broken.json", ""},
+                                                                   {"missing.json", ""},
+                                                                   {"support.json", "options.min_support"},
+                                                                   {"value.json", "prototypes[0][0]"},
+                                                                   {"count.json", "counts[0]"},
+                                                                   {"dimension.json", "dimension"}};
+            for (const auto &[name, field] : cases)
             {
                 try
                 {
@@ -373,6 +391,7 @@ namespace trav::online
                 catch (const InputError &e)
                 {
                     EXPECT_NE(std::string(e.what()).find(name), std::string::npos) << e.what();
+                    EXPECT_NE(std::string(e.what()).find(field), std::string::npos) << e.what();
                 }
             }
         }

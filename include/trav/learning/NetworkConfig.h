@@ -40,6 +40,9 @@ namespace trav::learning
     /// \brief RgbAndGeometry's "coloured" channel (1 where a camera coloured the cell).
     inline constexpr int kColouredChannel = 8;
 
+    /// \brief The largest feature dimension D a network (and a prototype bank read from a file) may have.
+    inline constexpr int kMaxFeatureDim = 4096;
+
     /// \brief Everything that defines the network's shape and what it was trained on.
     struct NetworkConfig
     {
