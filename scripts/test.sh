@@ -39,6 +39,10 @@ else
   # twice was ~8 of CI's 45 minutes.
   build_and_test release "" -DCMAKE_BUILD_TYPE=Release \
     "-DTRAV_TEST_DIRS=core;curves;plugin;planners;online;demos;cli;consumer;benchmarks"
+  # kill -9 at seeded random moments of simulate, bev, train, train --resume and run, and a full disk (the long
+  # form, with reproduce and 5 rounds: docs/RELIABILITY.md).
+  echo "=== trav tests: faults ==="
+  TRAV="$ROOT/build/release/demos/trav" bash scripts/faults.sh 1 --short
 fi
 if [ "$QUICK" -eq 0 ]; then
   export ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1

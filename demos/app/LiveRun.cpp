@@ -208,6 +208,11 @@ namespace trav::app
         plans_csv << "stem,solved,exact,cost,length_m,time_s,note\n";
         const std::vector<std::string> stages = {"bev",       "inference",      "prototypes", "traversability",
                                                  "obstacles", "obstacles_wait", "publish",    "end_to_end"};
+        std::ostringstream frames_csv;  // one row per frame: what a soak or a profile looks at
+        frames_csv << "stem";
+        for (const std::string &stage : stages)
+            frames_csv << ',' << stage << "_ms";
+        frames_csv << ",prototypes,coverage,rss_mib\n";
         std::vector<std::vector<double>> stage_ms(stages.size());
         LiveRunSummary summary;
         nlohmann::json notes = nlohmann::json::array();
@@ -287,8 +292,14 @@ namespace trav::app
             const double rss = residentSetMiB();
             if (index == 0)
                 summary.rss_mib_after_first_frame = rss;
+            if (index + 1 == warmUpFrames(drive.frames().size()))
+                summary.rss_mib_after_warm_up = rss;
             summary.rss_mib_at_end = rss;
             summary.rss_mib_peak = std::max(summary.rss_mib_peak, rss);
+            frames_csv << frame.stem;
+            for (const double ms : values)
+                frames_csv << ',' << ms;
+            frames_csv << ',' << result.prototypes << ',' << summary.coverage.back() << ',' << rss << '\n';
             if (progress)
                 progress(index + 1, drive.frames().size(), result);
         }
@@ -315,6 +326,7 @@ namespace trav::app
         }
         if (options.goal)
             io::writeTextFileAtomically((out / "plans.csv").string(), plans_csv.str());
+        io::writeTextFileAtomically((out / "frame_timings.csv").string(), frames_csv.str());
         nlohmann::ordered_json run;
         run["drive"] = drive.folder();
         run["method"] = options.method.empty() ? "trav-" + std::string(online::toString(options.mode)) : options.method;
@@ -338,8 +350,11 @@ namespace trav::app
                            {"definition", "observed cells / BEV cells, per frame"}};
         const auto finite = [](double v) { return std::isfinite(v) ? nlohmann::ordered_json(v) : nlohmann::ordered_json(); };
         run["memory"] = {{"rss_mib_after_first_frame", finite(summary.rss_mib_after_first_frame)},
+                         {"warm_up_frames", warmUpFrames(summary.frames)},
+                         {"rss_mib_after_warm_up", finite(summary.rss_mib_after_warm_up)},
                          {"rss_mib_at_end", finite(summary.rss_mib_at_end)},
-                         {"rss_mib_peak", finite(summary.rss_mib_peak)}};
+                         {"rss_mib_peak", finite(summary.rss_mib_peak)},
+                         {"growth_after_warm_up", finite(summary.rss_mib_peak / summary.rss_mib_after_warm_up - 1.0)}};
         if (options.goal)
             run["plans"] = {{"tried", summary.plans_tried}, {"solved", summary.plans_solved}};
         run["notes"] = notes;

@@ -12,6 +12,7 @@
 #include <Eigen/Core>
 #include <Eigen/Geometry>
 
+#include <algorithm>
 #include <cstddef>
 #include <functional>
 #include <optional>
@@ -72,9 +73,17 @@ namespace trav::app
         /// \brief Resident set size of the process [MiB] after the first frame, after the last, and the largest
         /// seen after any frame (NaN where /proc is unavailable): memory must stay flat over a long drive.
         double rss_mib_after_first_frame = 0.0;
+        double rss_mib_after_warm_up = 0.0;  ///< after warmUpFrames() frames: the allocators' working set is in place
         double rss_mib_at_end = 0.0;
         double rss_mib_peak = 0.0;
     };
+
+    /// \brief The frames after which a run's memory is taken as warmed up: the first tenth (at least one, at most
+    /// 500). A long run's peak resident set after them should stay within a few percent (docs/RELIABILITY.md, soak).
+    inline std::size_t warmUpFrames(std::size_t frames)
+    {
+        return std::clamp<std::size_t>(frames / 10, 1, 500);
+    }
 
     /// \brief The nearest-rank percentile of `values` (`fraction` in (0, 1]; 0 for no values).
     double percentile(std::vector<double> values, double fraction);

@@ -71,7 +71,12 @@ namespace trav::yaml_file
                 std::set<std::string> keys;
                 for (const auto &entry : node)
                 {
-                    const std::string key = entry.first.IsScalar() ? entry.first.Scalar() : std::string("<complex key>");
+                    // A key that is a map, a list or null (`? {a: 1}: x`, `: x`) names no field; the readers
+                    // convert keys to strings, which such a key makes throw yaml-cpp's exception (a fuzz finding).
+                    if (!entry.first.IsScalar())
+                        throw InputError(where + ": line " + std::to_string(entry.first.Mark().line + 1) + ": a key " +
+                                         (path.empty() ? "" : "in '" + path + "' ") + "must be a plain name");
+                    const std::string key = entry.first.Scalar();
                     const std::string field = path.empty() ? key : path + "." + key;
                     if (!keys.insert(key).second)
                         throw InputError(where + ": field '" + field + "' is given twice");
@@ -88,7 +93,7 @@ namespace trav::yaml_file
 
     /// \brief The YAML document in \p path. \p where starts every message (e.g. "map YAML 'x.yaml'").
     /// \throws InputError for a missing or irregular file, one beyond the limits, a syntax error (with its
-    /// line and column) or a repeated key.
+    /// line and column), a repeated key or a key that is not a plain name.
     inline YAML::Node load(const std::string &path, const std::string &where)
     {
         requireRegularFile(path, where);

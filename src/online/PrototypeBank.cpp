@@ -2,6 +2,7 @@
 
 #include "trav/core/Error.h"
 #include "trav/core/InputLimits.h"
+#include "trav/io/AtomicFile.h"
 #include "trav/learning/NetworkConfig.h"
 
 #include "SimilarityKernel.h"
@@ -60,26 +61,6 @@ namespace trav::online
                                  shape.str());
             }
             return rows.to(at::kCPU, at::kFloat).contiguous();
-        }
-
-        void writeTextAtomically(const std::string &path, const std::string &text)
-        {
-            const std::string temp = path + ".tmp";
-            {
-                std::ofstream file(temp, std::ios::binary | std::ios::trunc);
-                file << text;
-                file.flush();
-                if (!file)
-                {
-                    std::remove(temp.c_str());
-                    throw InputError(path + ": cannot write the prototype bank");
-                }
-            }
-            if (std::rename(temp.c_str(), path.c_str()) != 0)
-            {
-                std::remove(temp.c_str());
-                throw InputError(path + ": cannot write the prototype bank (rename failed)");
-            }
         }
     }  // namespace
 
@@ -355,7 +336,7 @@ namespace trav::online
         for (std::size_t k = 0; k < size(); ++k)
             rows.push_back(std::vector<float>(prototype(k), prototype(k) + dimension_));
         json["prototypes"] = rows;
-        writeTextAtomically(path, json.dump() + "\n");
+        io::writeTextFileAtomically(path, json.dump() + "\n");
     }
 
     PrototypeBank PrototypeBank::load(const std::string &path)

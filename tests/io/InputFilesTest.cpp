@@ -41,6 +41,17 @@ namespace trav::io::test
                          {"deep.yaml", "field 'x[0].k' is given twice"});
     }
 
+    TEST(YamlFile, RefusesKeysThatAreNoPlainNames)
+    {
+        // A libFuzzer finding (tests/fuzz, training_config): `? bev_col0s: 300` is a key that is a map, and the
+        // readers' key.as<std::string>() threw yaml-cpp's exception instead of an InputError.
+        const trav::test::TempDir dir;
+        expectInputError([&] { yaml_file::load(write(dir, "map.yaml", "network:\n  ? a: 1\n  : 2\n"), "map.yaml"); },
+                         {"map.yaml", "line 2", "a key in 'network' must be a plain name"});
+        expectInputError([&] { yaml_file::load(write(dir, "null.yaml", "a: 1\n: 2\n"), "null.yaml"); },
+                         {"null.yaml", "line 2", "a key must be a plain name"});
+    }
+
     TEST(YamlFile, RefusesWhatWouldExhaustTheParserOrTheWalk)
     {
         const trav::test::TempDir dir;
