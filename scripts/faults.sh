@@ -93,7 +93,12 @@ check_rerun() {  # what, out, arguments...
   local what=$1 out=$2
   shift 2
   rm -rf "$out"  # a complete --out from the killed run would be refused as not empty; the staging folder stays
-  if ! "$TRAV" "$@" --out "$out" >"$WORK/rerun.log" 2>&1; then
+  local start ok=1
+  start=$(now_ms)
+  "$TRAV" "$@" --out "$out" >"$WORK/rerun.log" 2>&1 || ok=0
+  # The load of the machine changes: the next kill of this command falls within its latest undisturbed run.
+  DURATION_MS[$name]=$(( $(now_ms) - start ))
+  if [ "$ok" -eq 0 ]; then
     fault "$what: the run after the kill failed: $(tail -n 3 "$WORK/rerun.log")"
   elif [ ! -f "$out/trav.complete" ]; then
     fault "$what: the run after the kill left $out without trav.complete"
@@ -131,7 +136,11 @@ for round in $(seq 1 "$ROUNDS"); do
   if kill -9 "$pid" 2>/dev/null; then kills=$((kills + 1)); state="killed"; else state="had ended before"; fi
   wait "$pid" 2>/dev/null
   echo "round $round: train --resume $state ${delay} s"
-  if ! "$TRAV" train --resume --data "$WORK/data" --config "$WORK/longer.yaml" --out "$model" >"$WORK/resume.log" 2>&1; then
+  start=$(now_ms)
+  ok=1
+  "$TRAV" train --resume --data "$WORK/data" --config "$WORK/longer.yaml" --out "$model" >"$WORK/resume.log" 2>&1 || ok=0
+  DURATION_MS[resume]=$(( $(now_ms) - start ))
+  if [ "$ok" -eq 0 ]; then
     fault "train --resume (round $round, ${delay} s): resuming after the kill failed: $(tail -n 3 "$WORK/resume.log")"
   elif [ ! -f "$model/trav.complete" ]; then
     fault "train --resume (round $round, ${delay} s): resumed, but without trav.complete"
