@@ -1,4 +1,4 @@
-# trav::drive — recorded drives in the trav-drive/1 format (shared/specs/drive-format.md): reading and
+# trav::drive — recorded drives in the trav-drive/1 format (docs/DRIVE_FORMAT.md): reading and
 # validating drive.yaml / frames.csv / poses.csv, sweeps (KITTI .bin, PCD via PCL), images, ground truth,
 # point labels; pose interpolation; camera projection; writing drives. PCL stays private (only
 # PcdFiles.cpp sees it); OpenCV is public (cv::Mat is the image type of the API).

@@ -1,6 +1,6 @@
 #pragma once
 /// \file
-/// \brief Reading a recorded drive in the trav-drive/1 format (shared/specs/drive-format.md): drive.yaml,
+/// \brief Reading a recorded drive in the trav-drive/1 format (docs/DRIVE_FORMAT.md): drive.yaml,
 /// frames.csv, poses.csv, and each frame's sweep, images, ground truth and point labels.
 
 #include "trav/drive/DriveSpec.h"

@@ -1,7 +1,7 @@
 #pragma once
 /// \file
 /// \brief The contents of a trav-drive/1 drive.yaml and one row of frames.csv
-/// (see shared/specs/drive-format.md).
+/// (see docs/DRIVE_FORMAT.md).
 
 #include "trav/drive/CameraModel.h"
 #include "trav/drive/PoseTrack.h"

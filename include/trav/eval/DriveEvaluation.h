@@ -1,7 +1,7 @@
 #pragma once
 /// \file
 /// \brief Scoring a prediction folder against a drive's ground truth (the evaluator of
-/// shared/specs/drive-format.md, "Predictions").
+/// docs/DRIVE_FORMAT.md, "Predictions").
 
 #include "trav/eval/BinaryMetrics.h"
 #include "trav/eval/PredictionImage.h"

@@ -1,6 +1,6 @@
 #pragma once
 /// \file
-/// \brief The prediction and ground-truth images of trav-drive/1 (shared/specs/drive-format.md):
+/// \brief The prediction and ground-truth images of trav-drive/1 (docs/DRIVE_FORMAT.md):
 /// `traversability/<stem>.png` (0..254 = round(254 p), 255 = unobserved) and `gt/<stem>.png`
 /// (255 traversable, 0 non-traversable, 128 unknown), 8-bit single channel in the standard BEV.
 

@@ -1,6 +1,6 @@
 #pragma once
 /// \file
-/// \brief The geometry of the label images: the standard BEV of trav-drive/1 (shared/specs/drive-format.md)
+/// \brief The geometry of the label images: the standard BEV of trav-drive/1 (docs/DRIVE_FORMAT.md)
 /// or a smaller / coarser square grid with the same conventions.
 
 #include <Eigen/Core>

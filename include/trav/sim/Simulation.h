@@ -1,6 +1,6 @@
 #pragma once
 /// \file
-/// \brief Simulating a whole recorded drive in the trav-drive/1 format (shared/specs/drive-format.md):
+/// \brief Simulating a whole recorded drive in the trav-drive/1 format (docs/DRIVE_FORMAT.md):
 /// the world, the vehicle's route, LiDAR sweeps, camera images and ground truth.
 
 #include "trav/drive/DriveSpec.h"
