@@ -121,6 +121,13 @@ namespace trav::drive::detail
                 std::string keyword;
                 if (!(words >> keyword) || keyword[0] == '#')
                     continue;
+                // Only spaces, tabs and printable ASCII: PCL splits header lines on other bytes than
+                // std::istream does (a fuzz finding: form feeds before "x" hid the field from PCL alone).
+                if (std::find_if(text.begin(), text.end(), [](unsigned char c) {
+                        return c != ' ' && c != '\t' && c != '\r' && (c < 0x20 || c > 0x7e);
+                    }) != text.end())
+                    failCorrupt(path, "header line " + std::to_string(line + 1) + " holds a byte other than "
+                                      "printable ASCII, space or tab");
                 requireKnownKeyword(path, keyword, seen);
                 storeHeaderLine(path, keyword, wordsAfterKeyword(words), header);
                 if (keyword == "DATA")
@@ -349,11 +356,20 @@ namespace trav::drive::detail
             return static_cast<std::uint16_t>(value);
         }
 
+        /// A field the header check found must be in what PCL read too (their tokenisers differ on odd bytes).
+        FieldReader requiredField(const pcl::PCLPointCloud2 &cloud, const std::string &name, const std::string &path)
+        {
+            const pcl::PCLPointField *field = findField(cloud, name);
+            if (field == nullptr)
+                failCorrupt(path, "PCL read no field '" + name + "' from its header");
+            return FieldReader(cloud, *field, path);
+        }
+
         PointCloud toPointCloud(const pcl::PCLPointCloud2 &source, const std::string &path)
         {
-            const FieldReader x(source, *findField(source, "x"), path);
-            const FieldReader y(source, *findField(source, "y"), path);
-            const FieldReader z(source, *findField(source, "z"), path);
+            const FieldReader x = requiredField(source, "x", path);
+            const FieldReader y = requiredField(source, "y", path);
+            const FieldReader z = requiredField(source, "z", path);
             const std::optional<FieldReader> intensity = optionalField(source, "intensity", path);
             const std::optional<FieldReader> ring = optionalField(source, "ring", path);
             const std::optional<FieldReader> t = optionalField(source, "t", path);

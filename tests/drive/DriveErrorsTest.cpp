@@ -250,6 +250,9 @@ namespace trav::drive
         expectInputError([&] { drive.loadSweep(drive.frames()[0]); }, {path, "unknown header line 'WI.7'"});
         test::writeText(path, "FIELDS x y z\nSIZE 4 4 4\nTYPE F F F\nWIDTH 1\nWIDTH 1\nDATA ascii\n1 2 3\n");
         expectInputError([&] { drive.loadSweep(drive.frames()[0]); }, {path, "WIDTH twice"});
+        // Another: form feeds before "x" split differently in PCL, which then read no field x.
+        test::writeText(path, "FIELDS \f\fx y z\nSIZE 4 4 4\nTYPE F F F\nWIDTH 1\nDATA ascii\n1 2 3\n");
+        expectInputError([&] { drive.loadSweep(drive.frames()[0]); }, {path, "header line 1", "printable ASCII"});
     }
 
     TEST(DriveErrors, ImagesOfTheWrongSizeOrMissing)

@@ -48,6 +48,8 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t *data, std::size_t size
     return trav::fuzz::expectOnlyInputErrors([&] {
         const trav::drive::Drive drive = trav::drive::Drive::open(folder);
         drive.requireFrameFiles();
+        if (drive.frames().empty())  // a header alone: a drive without frames, nothing to read
+            return;
         const trav::drive::Frame &first = drive.frames().front();
         drive.loadSweep(first);
         drive.loadPointLabels(first);
