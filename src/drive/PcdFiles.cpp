@@ -117,6 +117,12 @@ namespace trav::drive::detail
             std::string text;
             for (std::size_t line = 0; line < kMaxHeaderLines && std::getline(in, text); ++line)
             {
+                if (text.empty())
+                    continue;
+                // PCL reads a line that starts with white space (or is only white space) as one without a keyword
+                // and then crashes on the data (a fuzz finding: a line holding a lone carriage return).
+                if (text[0] == ' ' || text[0] == '\t' || text[0] == '\r')
+                    failCorrupt(path, "header line " + std::to_string(line + 1) + " starts with white space");
                 std::istringstream words(text);
                 std::string keyword;
                 if (!(words >> keyword) || keyword[0] == '#')

@@ -253,6 +253,9 @@ namespace trav::drive
         // Another: form feeds before "x" split differently in PCL, which then read no field x.
         test::writeText(path, "FIELDS \f\fx y z\nSIZE 4 4 4\nTYPE F F F\nWIDTH 1\nDATA ascii\n1 2 3\n");
         expectInputError([&] { drive.loadSweep(drive.frames()[0]); }, {path, "header line 1", "printable ASCII"});
+        // And a third: a line holding a lone carriage return made PCL misread the header and segfault.
+        test::writeText(path, "\r\nFIELDS x y z\nSIZE 4 4 4\nTYPE F F F\nWIDTH 1\nDATA ascii\n1 2 3\n");
+        expectInputError([&] { drive.loadSweep(drive.frames()[0]); }, {path, "header line 1", "starts with white space"});
     }
 
     TEST(DriveErrors, ImagesOfTheWrongSizeOrMissing)
