@@ -119,21 +119,21 @@ namespace trav::drive::detail
             {
                 if (text.empty())
                     continue;
-                // PCL reads a line that starts with white space (or is only white space) as one without a keyword
-                // and then crashes on the data (a fuzz finding: a line holding a lone carriage return).
+                // PCL splits header lines on other bytes than std::istream does and misreads, then crashes on, lines
+                // that start with white space or hold control bytes (fuzz findings: a lone carriage return, vertical
+                // tabs before a comment, form feeds before "x"). So a header line holds printable ASCII, spaces and
+                // tabs only (a carriage return at its end), and starts with its keyword or '#'.
+                const auto printable = [](unsigned char c) { return c == ' ' || c == '\t' || (c >= 0x21 && c <= 0x7e); };
+                const auto end = text.back() == '\r' ? text.end() - 1 : text.end();
+                if (!std::all_of(text.begin(), end, printable))
+                    failCorrupt(path, "header line " + std::to_string(line + 1) + " holds a byte other than "
+                                      "printable ASCII, space or tab");
                 if (text[0] == ' ' || text[0] == '\t' || text[0] == '\r')
                     failCorrupt(path, "header line " + std::to_string(line + 1) + " starts with white space");
                 std::istringstream words(text);
                 std::string keyword;
                 if (!(words >> keyword) || keyword[0] == '#')
                     continue;
-                // Only spaces, tabs and printable ASCII: PCL splits header lines on other bytes than
-                // std::istream does (a fuzz finding: form feeds before "x" hid the field from PCL alone).
-                if (std::find_if(text.begin(), text.end(), [](unsigned char c) {
-                        return c != ' ' && c != '\t' && c != '\r' && (c < 0x20 || c > 0x7e);
-                    }) != text.end())
-                    failCorrupt(path, "header line " + std::to_string(line + 1) + " holds a byte other than "
-                                      "printable ASCII, space or tab");
                 requireKnownKeyword(path, keyword, seen);
                 storeHeaderLine(path, keyword, wordsAfterKeyword(words), header);
                 if (keyword == "DATA")

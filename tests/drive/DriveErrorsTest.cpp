@@ -256,6 +256,13 @@ namespace trav::drive
         // And a third: a line holding a lone carriage return made PCL misread the header and segfault.
         test::writeText(path, "\r\nFIELDS x y z\nSIZE 4 4 4\nTYPE F F F\nWIDTH 1\nDATA ascii\n1 2 3\n");
         expectInputError([&] { drive.loadSweep(drive.frames()[0]); }, {path, "header line 1", "starts with white space"});
+        // And a fourth: vertical tabs, alone and before a comment.
+        test::writeText(path, "\v\n\v\v# .PCD v0.7\nFIELDS x y z\nSIZE 4 4 4\nTYPE F F F\nWIDTH 1\nDATA ascii\n1 2 3\n");
+        expectInputError([&] { drive.loadSweep(drive.frames()[0]); }, {path, "header line 1", "printable ASCII"});
+        // Windows line ends stay readable.
+        test::writeText(path, "FIELDS x y z\r\nSIZE 4 4 4\r\nTYPE F F F\r\nCOUNT 1 1 1\r\nWIDTH 1\r\nHEIGHT 1\r\n"
+                              "POINTS 1\r\nDATA ascii\r\n1 2 3\r\n");
+        EXPECT_EQ(drive.loadSweep(drive.frames()[0]).size(), 1u);
     }
 
     TEST(DriveErrors, ImagesOfTheWrongSizeOrMissing)
