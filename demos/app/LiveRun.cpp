@@ -12,6 +12,7 @@
 #include "trav/io/AtomicFile.h"
 #include "trav/io/CostmapExport.h"
 #include "trav/learning/TraversabilityModel.h"
+#include "trav/online/AllocatorTuning.h"
 #include "trav/plugin/CostLayer.h"
 
 #include <ATen/Parallel.h>
@@ -19,8 +20,9 @@
 #include <opencv2/imgproc.hpp>
 
 #include <algorithm>
-#include <numeric>
 #include <cmath>
+#include <numeric>
+#include <optional>
 #include <filesystem>
 #include <fstream>
 #include <limits>
@@ -212,7 +214,7 @@ namespace trav::app
         frames_csv << "stem";
         for (const std::string &stage : stages)
             frames_csv << ',' << stage << "_ms";
-        frames_csv << ",prototypes,coverage,rss_mib\n";
+        frames_csv << ",prototypes,coverage,rss_mib,heap_in_use_mib,heap_kept_free_mib\n";
         std::vector<std::vector<double>> stage_ms(stages.size());
         LiveRunSummary summary;
         nlohmann::json notes = nlohmann::json::array();
@@ -299,7 +301,13 @@ namespace trav::app
             frames_csv << frame.stem;
             for (const double ms : values)
                 frames_csv << ',' << ms;
-            frames_csv << ',' << result.prototypes << ',' << summary.coverage.back() << ',' << rss << '\n';
+            const std::optional<online::HeapUsage> heap = online::heapUsage();
+            frames_csv << ',' << result.prototypes << ',' << summary.coverage.back() << ',' << rss << ',';
+            if (heap)
+                frames_csv << heap->in_use_mib << ',' << heap->kept_free_mib;
+            else
+                frames_csv << ',';
+            frames_csv << '\n';
             if (progress)
                 progress(index + 1, drive.frames().size(), result);
         }

@@ -1,7 +1,7 @@
 # trav::drive — recorded drives in the trav-drive/1 format (docs/DRIVE_FORMAT.md): reading and
-# validating drive.yaml / frames.csv / poses.csv, sweeps (KITTI .bin, PCD via PCL), images, ground truth,
+# validating drive.yaml / frames.csv / poses.csv, sweeps (KITTI .bin, PCD: our own reader, PCL writes), images, ground truth,
 # point labels; pose interpolation; camera projection; writing drives. PCL stays private (only
-# PcdFiles.cpp sees it); OpenCV is public (cv::Mat is the image type of the API).
+# PcdWriter.cpp sees it); OpenCV is public (cv::Mat is the image type of the API).
 find_package(PCL 1.10 REQUIRED COMPONENTS common io)
 
 add_library(trav_drive
@@ -19,6 +19,7 @@ add_library(trav_drive
   SweepFiles.cpp
   KittiBinFiles.cpp
   PcdFiles.cpp
+  PcdWriter.cpp
   Drive.cpp
   DriveWriter.cpp
 )

@@ -1,13 +1,13 @@
-// The only translation unit of trav::drive that sees PCL.
+// trav's own PCD v0.7 reader (ascii, binary, binary_compressed). Sweeps come from robots and other tools, so
+// they are untrusted input: PCL's PCDReader crashed on five kinds of malformed headers that the fuzzer found
+// (docs/RELIABILITY.md), and here every byte is bounds-checked against the header, which is checked first.
 #include "SweepFiles.h"
 
 #include "trav/core/Error.h"
 #include "trav/core/InputLimits.h"
 
-#include <pcl/PCLPointCloud2.h>
-#include <pcl/io/pcd_io.h>
-
 #include <algorithm>
+#include <charconv>
 #include <array>
 #include <cctype>
 #include <cmath>
@@ -26,7 +26,7 @@ namespace trav::drive::detail
         /// Longest header we read before giving up on finding its DATA line.
         constexpr std::size_t kMaxHeaderLines = 64;
 
-        /// What trav checks of a PCD header before handing the file to PCL.
+        /// What a PCD header declares, as read from it.
         struct PcdHeader
         {
             std::vector<std::string> fields;
@@ -89,8 +89,8 @@ namespace trav::drive::detail
                 header.data = words.empty() ? "" : words[0];
         }
 
-        /// PCL matches header keywords by their first letters and crashes on some lines it half-recognises (a fuzz
-        /// finding: "WI.7"), so a header is read only when every line is one of PCD v0.7's keywords, each once.
+        /// Every header line is one of PCD v0.7's keywords, each once (PCL matched keywords by their first letters
+        /// and crashed on lines it half-recognised, a fuzz finding: "WI.7"; other tools do other things).
         void requireKnownKeyword(const std::string &path, const std::string &keyword, std::set<std::string> &seen)
         {
             static constexpr std::array<const char *, 10> kKeywords = {
@@ -119,10 +119,10 @@ namespace trav::drive::detail
             {
                 if (text.empty())
                     continue;
-                // PCL splits header lines on other bytes than std::istream does and misreads, then crashes on, lines
-                // that start with white space or hold control bytes (fuzz findings: a lone carriage return, vertical
-                // tabs before a comment, form feeds before "x"). So a header line holds printable ASCII, spaces and
-                // tabs only (a carriage return at its end), and starts with its keyword or '#'.
+                // Tools split header lines on different bytes (PCL misread, then crashed on, lines that start with
+                // white space or hold control bytes: a lone carriage return, vertical tabs before a comment, form
+                // feeds before "x"). So a header line holds printable ASCII, spaces and tabs only (a carriage return
+                // at its end), and starts with its keyword or '#': read the same way by every tool.
                 const auto printable = [](unsigned char c) { return c == ' ' || c == '\t' || (c >= 0x21 && c <= 0x7e); };
                 const auto end = text.back() == '\r' ? text.end() - 1 : text.end();
                 if (!std::all_of(text.begin(), end, printable))
@@ -138,8 +138,11 @@ namespace trav::drive::detail
                 storeHeaderLine(path, keyword, wordsAfterKeyword(words), header);
                 if (keyword == "DATA")
                 {
-                    header.data_offset = static_cast<std::uintmax_t>(in.tellg());
                     header.file_size = std::filesystem::file_size(path, error);
+                    const std::streamoff offset = in.tellg();  // -1 when the DATA line ends the file
+                    header.data_offset = offset < 0 ? header.file_size
+                                                    : std::min<std::uintmax_t>(static_cast<std::uintmax_t>(offset),
+                                                                               header.file_size);
                     return header;
                 }
             }
@@ -175,7 +178,7 @@ namespace trav::drive::detail
                                      "' (x, y and z are required)");
         }
 
-        /// The header's promise against the file's size, before PCL allocates for the declared points: a binary
+        /// The header's promise against the file's size, before anything is allocated for the declared points: a binary
         /// body holds every point's bytes, an ascii one at least one byte per value, a compressed one declares
         /// the uncompressed size of exactly those bytes.
         void requireDataForDeclaredPoints(const std::string &path, const PcdHeader &header)
@@ -191,6 +194,10 @@ namespace trav::drive::detail
                     failCorrupt(path, "its fields make a point of more than " + std::to_string(kMaxPointBytes) + " bytes");
             }
             const std::uintmax_t points = *header.points;
+            if (points * point_bytes > static_cast<std::uintmax_t>(limits::kMaxSweepDataBytes))
+                failCorrupt(path, "its " + std::to_string(points) + " points of " + std::to_string(point_bytes) +
+                                      " bytes are more than the limit of " +
+                                      std::to_string(limits::kMaxSweepDataBytes) + " bytes (limits::kMaxSweepDataBytes)");
             const std::uintmax_t body = header.file_size > header.data_offset ? header.file_size - header.data_offset : 0;
             const auto fail = [&](std::uintmax_t needed) {
                 failCorrupt(path, "its header declares " + std::to_string(points) + " points (" + std::to_string(needed) +
@@ -214,6 +221,11 @@ namespace trav::drive::detail
                 };
                 const std::uintmax_t compressed = little(0);
                 const std::uintmax_t uncompressed = little(4);
+                // LZF packs at most 264 bytes into a 3-byte back reference: a larger ratio is no LZF stream, only a
+                // request to allocate (checked before anything is).
+                if (uncompressed > 88 * compressed)
+                    failCorrupt(path, "its compressed data claims to unpack " + std::to_string(compressed) + " bytes to " +
+                                          std::to_string(uncompressed) + ", more than LZF can (88 x)");
                 if (uncompressed != points * point_bytes)
                     failCorrupt(path, "its compressed data unpacks to " + std::to_string(uncompressed) +
                                           " bytes, the header's " + std::to_string(points) + " points need " +
@@ -248,32 +260,235 @@ namespace trav::drive::detail
             return header;
         }
 
-        pcl::PCLPointCloud2 readWithPcl(const std::string &path, std::size_t expected_points)
+        /// One field of a point as the header lays it out: PCD stores a point's fields in FIELDS order, each
+        /// `count` values of `size` bytes, with no padding between them.
+        struct FieldLayout
         {
-            pcl::PCLPointCloud2 cloud;
-            int result = -1;
-            try
+            std::string name;
+            char type = 'F';          ///< 'F' floating point, 'I' signed, 'U' unsigned integer
+            std::size_t size = 4;     ///< one value [bytes]
+            std::size_t count = 1;    ///< values of the field in one point
+            std::size_t offset = 0;   ///< of its first value in the point [bytes]
+        };
+
+        std::vector<FieldLayout> layoutOf(const PcdHeader &header, std::size_t &point_step)
+        {
+            std::vector<FieldLayout> layout;
+            point_step = 0;
+            for (std::size_t i = 0; i < header.fields.size(); ++i)
             {
-                result = pcl::PCDReader().read(path, cloud);
+                FieldLayout field;
+                field.name = header.fields[i];
+                field.type = header.types[i][0];
+                field.size = std::stoul(header.sizes[i]);
+                field.count = std::stoul(header.counts[i]);
+                field.offset = point_step;
+                point_step += field.size * field.count;
+                layout.push_back(field);
             }
-            catch (const std::exception &e)
-            {
-                failCorrupt(path, e.what());
-            }
-            if (result < 0)
-                failCorrupt(path, "PCL cannot read it (truncated, or data not as the header says)");
-            const std::size_t points = static_cast<std::size_t>(cloud.width) * cloud.height;
-            if (points != expected_points || cloud.data.size() < static_cast<std::size_t>(cloud.row_step) * cloud.height ||
-                cloud.row_step < static_cast<std::size_t>(cloud.point_step) * cloud.width)
-                failCorrupt(path, "its data does not match its header");
-            return cloud;
+            return layout;
         }
 
-        const pcl::PCLPointField *findField(const pcl::PCLPointCloud2 &cloud, const std::string &name)
+        /// The point data, unpacked: point after point (ascii, binary) or field after field (binary_compressed).
+        struct PcdBody
         {
-            const auto it = std::find_if(cloud.fields.begin(), cloud.fields.end(),
-                                         [&](const pcl::PCLPointField &f) { return f.name == name; });
-            return it == cloud.fields.end() ? nullptr : &*it;
+            std::vector<FieldLayout> layout;
+            std::size_t point_step = 0;  ///< one point's fields [bytes]
+            std::size_t points = 0;
+            bool by_field = false;  ///< every point's first field, then every point's second, ...
+            std::vector<std::uint8_t> bytes;
+
+            /// Where field \p field of point \p point begins in `bytes`.
+            const std::uint8_t *valueOf(const FieldLayout &field, std::size_t point) const
+            {
+                const std::size_t field_bytes = field.size * field.count;
+                return by_field ? &bytes[field.offset * points + point * field_bytes]
+                                : &bytes[point * point_step + field.offset];
+            }
+        };
+
+        std::vector<std::uint8_t> readBodyBytes(const std::string &path, const PcdHeader &header)
+        {
+            std::ifstream in(path, std::ios::binary);
+            in.seekg(static_cast<std::streamoff>(header.data_offset));
+            const std::uintmax_t size = header.file_size - header.data_offset;  // >= what the header needs: checked
+            std::vector<std::uint8_t> bytes(static_cast<std::size_t>(size));
+            if (!in.read(reinterpret_cast<char *>(bytes.data()), static_cast<std::streamsize>(size)))
+                failCorrupt(path, "cannot read its point data");
+            return bytes;
+        }
+
+        /// LZF (liblzf's format, what PCL's binary_compressed uses): literal runs and back references, every one
+        /// bounds-checked. \returns false when the stream is malformed or does not unpack to exactly `out`'s size.
+        bool lzfDecompress(const std::uint8_t *in, std::size_t in_size, std::vector<std::uint8_t> &out)
+        {
+            std::size_t ip = 0;
+            std::size_t op = 0;
+            while (ip < in_size)
+            {
+                const std::size_t control = in[ip++];
+                if (control < 32)  // a literal run of control + 1 bytes
+                {
+                    const std::size_t run = control + 1;
+                    if (run > in_size - ip || run > out.size() - op)
+                        return false;
+                    std::memcpy(out.data() + op, in + ip, run);
+                    ip += run;
+                    op += run;
+                    continue;
+                }
+                std::size_t length = control >> 5;  // a back reference of length + 2 bytes
+                if (ip >= in_size)
+                    return false;
+                if (length == 7)
+                {
+                    length += in[ip++];
+                    if (ip >= in_size)
+                        return false;
+                }
+                const std::size_t distance = ((control & 0x1f) << 8) + in[ip++] + 1;
+                length += 2;
+                if (distance > op || length > out.size() - op)
+                    return false;
+                for (std::size_t k = 0; k < length; ++k, ++op)  // byte by byte: source and target may overlap
+                    out[op] = out[op - distance];
+            }
+            return op == out.size();
+        }
+
+        /// binary_compressed: the compressed and uncompressed sizes, then LZF data that unpacks to the fields one
+        /// after the other (every point's x, then every point's y, ...).
+        std::vector<std::uint8_t> decompressBody(const std::string &path, const PcdBody &body,
+                                                 const std::vector<std::uint8_t> &file_body)
+        {
+            const auto little = [&](std::size_t at) {
+                return std::uint32_t{file_body[at]} | std::uint32_t{file_body[at + 1]} << 8 |
+                       std::uint32_t{file_body[at + 2]} << 16 | std::uint32_t{file_body[at + 3]} << 24;
+            };
+            const std::size_t compressed = little(0);  // both sizes checked against the header and file
+            std::vector<std::uint8_t> by_field(body.points * body.point_step);
+            if (!lzfDecompress(file_body.data() + 8, compressed, by_field))
+                failCorrupt(path, "its compressed point data is malformed (LZF)");
+            return by_field;
+        }
+
+        template <typename T>
+        bool parseAs(std::string_view text, std::uint8_t *target)
+        {
+            T value{};
+            const char *end = text.data() + text.size();
+            std::from_chars_result result{};
+            if constexpr (std::is_floating_point_v<T>)
+                result = std::from_chars(text.data(), end, value, std::chars_format::general);
+            else
+                result = std::from_chars(text.data(), end, value);
+            if (result.ec != std::errc() || result.ptr != end)
+                return false;
+            std::memcpy(target, &value, sizeof(T));
+            return true;
+        }
+
+        /// One ascii value as its field's type, into the point's bytes. Floats accept nan and inf (as PCL writes
+        /// them); integers must be in their type's range.
+        bool parseValue(std::string_view text, const FieldLayout &field, std::uint8_t *target)
+        {
+            if (!text.empty() && text.front() == '+')  // from_chars takes no '+'; other tools write one
+                text.remove_prefix(1);
+            switch (field.type)
+            {
+                case 'F': return field.size == 4 ? parseAs<float>(text, target) : parseAs<double>(text, target);
+                case 'I':
+                    switch (field.size)
+                    {
+                        case 1: return parseAs<std::int8_t>(text, target);
+                        case 2: return parseAs<std::int16_t>(text, target);
+                        case 4: return parseAs<std::int32_t>(text, target);
+                        default: return parseAs<std::int64_t>(text, target);
+                    }
+                default:
+                    switch (field.size)
+                    {
+                        case 1: return parseAs<std::uint8_t>(text, target);
+                        case 2: return parseAs<std::uint16_t>(text, target);
+                        case 4: return parseAs<std::uint32_t>(text, target);
+                        default: return parseAs<std::uint64_t>(text, target);
+                    }
+            }
+        }
+
+        /// ascii: one point a line, its values separated by spaces or tabs (empty lines skipped, a carriage return
+        /// at the end allowed); exactly the header's number of values a line.
+        std::vector<std::uint8_t> parseAsciiBody(const std::string &path, const PcdBody &body,
+                                                 const std::vector<std::uint8_t> &file_body)
+        {
+            std::vector<std::uint8_t> bytes(body.points * body.point_step);
+            const std::string_view text(reinterpret_cast<const char *>(file_body.data()), file_body.size());
+            std::size_t at = 0;
+            std::size_t line_number = 0;
+            for (std::size_t point = 0; point < body.points;)
+            {
+                if (at >= text.size())
+                    failCorrupt(path, "its ascii data holds " + std::to_string(point) + " points, the header declares " +
+                                          std::to_string(body.points));
+                const std::size_t line_end = std::min(text.find('\n', at), text.size());
+                std::string_view line = text.substr(at, line_end - at);
+                at = line_end + 1;
+                ++line_number;
+                if (!line.empty() && line.back() == '\r')
+                    line.remove_suffix(1);
+                const auto blank = [](char c) { return c == ' ' || c == '\t'; };
+                const auto next_token = [&](std::size_t from) {
+                    while (from < line.size() && blank(line[from]))
+                        ++from;
+                    return from;
+                };
+                std::size_t pos = next_token(0);
+                if (pos == line.size())
+                    continue;
+                const std::string where = "data line " + std::to_string(line_number) + " (point " + std::to_string(point) + ")";
+                std::uint8_t *point_bytes = &bytes[point * body.point_step];
+                for (const FieldLayout &field : body.layout)
+                    for (std::size_t k = 0; k < field.count; ++k)
+                    {
+                        if (pos == line.size())
+                            failCorrupt(path, where + " has fewer values than its " + std::to_string(body.layout.size()) +
+                                                  " fields declare");
+                        std::size_t end = pos;
+                        while (end < line.size() && !blank(line[end]))
+                            ++end;
+                        const std::string_view token = line.substr(pos, end - pos);
+                        if (!parseValue(token, field, point_bytes + field.offset + k * field.size))
+                            failCorrupt(path, where + ": '" + std::string(token.substr(0, 40)) + "' is not a value of " +
+                                                  "field '" + field.name + "' (TYPE " + field.type + ", SIZE " +
+                                                  std::to_string(field.size) + ")");
+                        pos = next_token(end);
+                    }
+                if (pos != line.size())
+                    failCorrupt(path, where + " has more values than its fields declare");
+                ++point;
+            }
+            return bytes;
+        }
+
+        PcdBody readBody(const std::string &path, const PcdHeader &header)
+        {
+            PcdBody body;
+            body.layout = layoutOf(header, body.point_step);
+            body.points = *header.points;
+            std::vector<std::uint8_t> file_body = readBodyBytes(path, header);
+            if (header.data == "binary")
+            {
+                file_body.resize(body.points * body.point_step);  // a binary body may have bytes after the points
+                body.bytes = std::move(file_body);
+            }
+            else if (header.data == "binary_compressed")
+            {
+                body.bytes = decompressBody(path, body, file_body);
+                body.by_field = true;
+            }
+            else
+                body.bytes = parseAsciiBody(path, body, file_body);
+            return body;
         }
 
         template <typename T>
@@ -284,75 +499,53 @@ namespace trav::drive::detail
             return static_cast<double>(value);
         }
 
-        bool isKnownType(std::uint8_t datatype)
-        {
-            switch (datatype)
-            {
-                case pcl::PCLPointField::INT8:
-                case pcl::PCLPointField::UINT8:
-                case pcl::PCLPointField::INT16:
-                case pcl::PCLPointField::UINT16:
-                case pcl::PCLPointField::INT32:
-                case pcl::PCLPointField::UINT32:
-                case pcl::PCLPointField::INT64:
-                case pcl::PCLPointField::UINT64:
-                case pcl::PCLPointField::FLOAT32:
-                case pcl::PCLPointField::FLOAT64: return true;
-                default: return false;
-            }
-        }
-
-        /// One field of every point, as doubles, converted from whatever type the file stores.
+        /// The first value of one field of every point, as doubles, converted from the type the file stores.
         class FieldReader
         {
         public:
-            FieldReader(const pcl::PCLPointCloud2 &cloud, const pcl::PCLPointField &field, const std::string &path)
-              : cloud_(cloud)
+            FieldReader(const PcdBody &body, const FieldLayout &field)
+              : body_(body)
               , field_(field)
             {
-                if (!isKnownType(field.datatype))
-                    failCorrupt(path, "field '" + field.name + "' has an unsupported type");
-                if (field.offset + sizeOfType() > cloud.point_step)
-                    failCorrupt(path, "field '" + field.name + "' lies outside the point");
             }
 
             double at(std::size_t point) const
             {
-                const std::size_t row = point / cloud_.width;
-                const std::size_t col = point % cloud_.width;
-                const std::uint8_t *bytes = &cloud_.data[row * cloud_.row_step + col * cloud_.point_step + field_.offset];
-                switch (field_.datatype)
+                const std::uint8_t *bytes = body_.valueOf(field_, point);
+                switch (field_.type)
                 {
-                    case pcl::PCLPointField::INT8: return valueAs<std::int8_t>(bytes);
-                    case pcl::PCLPointField::UINT8: return valueAs<std::uint8_t>(bytes);
-                    case pcl::PCLPointField::INT16: return valueAs<std::int16_t>(bytes);
-                    case pcl::PCLPointField::UINT16: return valueAs<std::uint16_t>(bytes);
-                    case pcl::PCLPointField::INT32: return valueAs<std::int32_t>(bytes);
-                    case pcl::PCLPointField::UINT32: return valueAs<std::uint32_t>(bytes);
-                    case pcl::PCLPointField::INT64: return valueAs<std::int64_t>(bytes);
-                    case pcl::PCLPointField::UINT64: return valueAs<std::uint64_t>(bytes);
-                    case pcl::PCLPointField::FLOAT32: return valueAs<float>(bytes);
-                    default: return valueAs<double>(bytes);  // FLOAT64; the constructor refuses other types
+                    case 'F': return field_.size == 4 ? valueAs<float>(bytes) : valueAs<double>(bytes);
+                    case 'I':
+                        switch (field_.size)
+                        {
+                            case 1: return valueAs<std::int8_t>(bytes);
+                            case 2: return valueAs<std::int16_t>(bytes);
+                            case 4: return valueAs<std::int32_t>(bytes);
+                            default: return valueAs<std::int64_t>(bytes);
+                        }
+                    default:
+                        switch (field_.size)
+                        {
+                            case 1: return valueAs<std::uint8_t>(bytes);
+                            case 2: return valueAs<std::uint16_t>(bytes);
+                            case 4: return valueAs<std::uint32_t>(bytes);
+                            default: return valueAs<std::uint64_t>(bytes);
+                        }
                 }
             }
 
         private:
-            std::size_t sizeOfType() const
-            {
-                return static_cast<std::size_t>(pcl::getFieldSize(field_.datatype));
-            }
-
-            const pcl::PCLPointCloud2 &cloud_;
-            const pcl::PCLPointField &field_;
+            const PcdBody &body_;
+            const FieldLayout &field_;
         };
 
-        std::optional<FieldReader> optionalField(const pcl::PCLPointCloud2 &cloud, const std::string &name,
-                                                 const std::string &path)
+        std::optional<FieldReader> optionalField(const PcdBody &body, const std::string &name)
         {
-            const pcl::PCLPointField *field = findField(cloud, name);
-            if (field == nullptr)
+            const auto it = std::find_if(body.layout.begin(), body.layout.end(),
+                                         [&](const FieldLayout &f) { return f.name == name; });
+            if (it == body.layout.end())
                 return std::nullopt;
-            return FieldReader(cloud, *field, path);
+            return FieldReader(body, *it);
         }
 
         std::uint16_t ringValue(double value, const std::string &path)
@@ -362,25 +555,16 @@ namespace trav::drive::detail
             return static_cast<std::uint16_t>(value);
         }
 
-        /// A field the header check found must be in what PCL read too (their tokenisers differ on odd bytes).
-        FieldReader requiredField(const pcl::PCLPointCloud2 &cloud, const std::string &name, const std::string &path)
+        PointCloud toPointCloud(const PcdBody &body, const std::string &path)
         {
-            const pcl::PCLPointField *field = findField(cloud, name);
-            if (field == nullptr)
-                failCorrupt(path, "PCL read no field '" + name + "' from its header");
-            return FieldReader(cloud, *field, path);
-        }
-
-        PointCloud toPointCloud(const pcl::PCLPointCloud2 &source, const std::string &path)
-        {
-            const FieldReader x = requiredField(source, "x", path);
-            const FieldReader y = requiredField(source, "y", path);
-            const FieldReader z = requiredField(source, "z", path);
-            const std::optional<FieldReader> intensity = optionalField(source, "intensity", path);
-            const std::optional<FieldReader> ring = optionalField(source, "ring", path);
-            const std::optional<FieldReader> t = optionalField(source, "t", path);
+            const FieldReader x = *optionalField(body, "x");  // x y z: required by checkFieldDescriptions()
+            const FieldReader y = *optionalField(body, "y");
+            const FieldReader z = *optionalField(body, "z");
+            const std::optional<FieldReader> intensity = optionalField(body, "intensity");
+            const std::optional<FieldReader> ring = optionalField(body, "ring");
+            const std::optional<FieldReader> t = optionalField(body, "t");
             PointCloud cloud;
-            cloud.raw_point_count = static_cast<std::size_t>(source.width) * source.height;
+            cloud.raw_point_count = body.points;
             for (std::size_t i = 0; i < cloud.raw_point_count; ++i)
             {
                 const Eigen::Vector3d p(x.at(i), y.at(i), z.at(i));
@@ -401,55 +585,6 @@ namespace trav::drive::detail
             }
             return cloud;
         }
-
-        void appendField(pcl::PCLPointCloud2 &cloud, const std::string &name, std::uint8_t datatype)
-        {
-            pcl::PCLPointField field;
-            field.name = name;
-            field.offset = cloud.point_step;
-            field.datatype = datatype;
-            field.count = 1;
-            cloud.fields.push_back(field);
-            cloud.point_step += static_cast<std::uint32_t>(pcl::getFieldSize(datatype));
-        }
-
-        template <typename T>
-        void putValue(pcl::PCLPointCloud2 &cloud, std::size_t point, const std::string &name, T value)
-        {
-            const pcl::PCLPointField *field = findField(cloud, name);
-            std::memcpy(&cloud.data[point * cloud.point_step + field->offset], &value, sizeof(T));
-        }
-
-        pcl::PCLPointCloud2 toPclCloud(const PointCloud &cloud)
-        {
-            pcl::PCLPointCloud2 out;
-            for (const char *name : {"x", "y", "z"})
-                appendField(out, name, pcl::PCLPointField::FLOAT32);
-            if (!cloud.intensity.empty())
-                appendField(out, "intensity", pcl::PCLPointField::FLOAT32);
-            if (!cloud.ring.empty())
-                appendField(out, "ring", pcl::PCLPointField::UINT16);
-            if (!cloud.t.empty())
-                appendField(out, "t", pcl::PCLPointField::FLOAT32);
-            out.width = static_cast<std::uint32_t>(cloud.size());
-            out.height = 1;
-            out.is_dense = true;
-            out.row_step = out.point_step * out.width;
-            out.data.assign(static_cast<std::size_t>(out.row_step), 0);
-            for (std::size_t i = 0; i < cloud.size(); ++i)
-            {
-                putValue(out, i, "x", cloud.xyz[i].x());
-                putValue(out, i, "y", cloud.xyz[i].y());
-                putValue(out, i, "z", cloud.xyz[i].z());
-                if (!cloud.intensity.empty())
-                    putValue(out, i, "intensity", cloud.intensity[i]);
-                if (!cloud.ring.empty())
-                    putValue(out, i, "ring", cloud.ring[i]);
-                if (!cloud.t.empty())
-                    putValue(out, i, "t", cloud.t[i]);
-            }
-            return out;
-        }
     }  // namespace
 
     std::size_t pcdPointCount(const std::string &path)
@@ -460,23 +595,6 @@ namespace trav::drive::detail
     PointCloud readPcd(const std::string &path)
     {
         const PcdHeader header = checkedHeader(path);
-        return toPointCloud(readWithPcl(path, *header.points), path);
-    }
-
-    void writePcdBinary(const std::string &temp_path, const std::string &target, const PointCloud &cloud)
-    {
-        if (cloud.size() > std::numeric_limits<std::uint32_t>::max())
-            throw InputError(target + ": too many points for a PCD file");
-        int result = -1;
-        try
-        {
-            result = pcl::PCDWriter().writeBinary(temp_path, toPclCloud(cloud));
-        }
-        catch (const std::exception &e)
-        {
-            throw InputError(target + ": cannot write the PCD sweep: " + e.what());
-        }
-        if (result < 0)
-            throw InputError(target + ": cannot write the PCD sweep");
+        return toPointCloud(readBody(path, header), path);
     }
 }  // namespace trav::drive::detail

@@ -34,9 +34,10 @@ namespace trav::drive::detail
     /// \throws InputError when the cloud has no intensity, has ring or t, or the write fails.
     void writeKittiBin(const std::string &temp_path, const std::string &target, const PointCloud &cloud);
 
-    /// \brief Reads a PCD (ascii, binary, binary_compressed) with PCL: x y z required, intensity / ring /
-    /// t when present, any numeric type; NaN / inf positions skipped. The header is checked before PCL
-    /// sees the file (PCL crashes on some malformed headers).
+    /// \brief Reads a PCD v0.7 (ascii, binary, binary_compressed) with trav's own parser: x y z required,
+    /// intensity / ring / t when present (a field's first value when its COUNT is more), any numeric type;
+    /// NaN / inf positions skipped. The header is checked whole, against the limits and the file's size,
+    /// before anything is allocated for the points.
     /// \throws InputError naming the file when missing, malformed, truncated or lacking x y z.
     PointCloud readPcd(const std::string &path);
     /// \brief The point count of a PCD from its header. \throws like readPcd().

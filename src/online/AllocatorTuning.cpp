@@ -27,4 +27,15 @@ namespace trav::online
         return false;
 #endif
     }
+
+    std::optional<HeapUsage> heapUsage()
+    {
+#if defined(__GLIBC__) && !defined(TRAV_SANITIZER_ALLOCATOR) && (__GLIBC__ > 2 || __GLIBC_MINOR__ >= 33)
+        const struct mallinfo2 info = mallinfo2();
+        constexpr double kMiB = 1024.0 * 1024.0;
+        return HeapUsage{static_cast<double>(info.uordblks + info.hblkhd) / kMiB, static_cast<double>(info.fordblks) / kMiB};
+#else
+        return std::nullopt;
+#endif
+    }
 }  // namespace trav::online

@@ -368,15 +368,16 @@ namespace trav
         EXPECT_EQ(metrics.at("calibration").at("bins").size(), 10u);
         EXPECT_TRUE(run.at("memory").contains("rss_mib_at_end"));
         EXPECT_EQ(run.at("memory").at("warm_up_frames"), 1);  // a tenth of the frames, at least one
-        // frame_timings.csv: a header, then one row per frame with every stage, the queue and the resident set.
+        // frame_timings.csv: a header, then one row per frame with every stage, the queue, the resident set and the
+        // heap (in use, kept free).
         std::ifstream timings_file(dir / "adaptive" / "frame_timings.csv");
         std::string header;
         std::getline(timings_file, header);
         EXPECT_EQ(header, "stem,bev_ms,inference_ms,prototypes_ms,traversability_ms,obstacles_ms,obstacles_wait_ms,"
-                          "publish_ms,end_to_end_ms,prototypes,coverage,rss_mib");
+                          "publish_ms,end_to_end_ms,prototypes,coverage,rss_mib,heap_in_use_mib,heap_kept_free_mib");
         std::size_t rows = 0;
         for (std::string row; std::getline(timings_file, row);)
-            rows += std::count(row.begin(), row.end(), ',') == 11 ? 1 : 0;
+            rows += std::count(row.begin(), row.end(), ',') == 13 ? 1 : 0;
         EXPECT_EQ(rows, run.at("frames").get<std::size_t>());
 
         // Calibration from the self-supervised labels, then a run that applies it.

@@ -33,8 +33,11 @@ namespace trav
         /// the cells of a grid; 4-channel 16-bit at the limit decodes to 512 MiB.
         inline constexpr std::int64_t kMaxImagePixels = kMaxGridCells;
         /// Points of one LiDAR sweep: 10^7 (a 128-beam sensor gives ~2.6 x 10^5 a sweep); ~400 MiB as
-        /// PCL's raw cloud plus trav's copy.
+        /// the file's point data plus trav's copy.
         inline constexpr std::int64_t kMaxPointsPerSweep = 10'000'000;
+        /// Bytes of one sweep's point data as its header declares it, uncompressed: 1 GiB (10^7 points of
+        /// ~100 bytes; a real sweep of 2.6 x 10^5 points of 4-8 fields is ~10 MiB).
+        inline constexpr std::int64_t kMaxSweepDataBytes = std::int64_t{1} << 30;
         /// Bytes of a text file trav parses whole (YAML, JSON): 64 MiB; trav's own are kilobytes.
         inline constexpr std::int64_t kMaxTextFileBytes = std::int64_t{64} << 20;
         /// Nesting of collections in a YAML or JSON file: the parsers recurse per level.

@@ -1,6 +1,9 @@
 #pragma once
 /// \file
-/// \brief A process-wide allocator setting for programs that run the network every frame.
+/// \brief A process-wide allocator setting for programs that run the network every frame, and what the heap
+/// holds (to tell memory in use from memory kept for reuse).
+
+#include <optional>
 
 namespace trav::online
 {
@@ -18,4 +21,16 @@ namespace trav::online
     /// \return true when applied, false where the C library is not glibc or a sanitizer's allocator replaces it
     /// (nothing changed).
     bool keepFreedMemoryForReuse();
+
+    /// \brief What the C library's heap holds [MiB]: blocks in use, and free memory it keeps mapped.
+    struct HeapUsage
+    {
+        double in_use_mib = 0.0;    ///< allocated and not freed, every arena and mmap'ed block [MiB]
+        double kept_free_mib = 0.0; ///< freed, still mapped by the heap (resident where touched before) [MiB]
+    };
+
+    /// \brief The heap's usage now (glibc's mallinfo2, every thread's arena), or std::nullopt where the C library
+    /// is not glibc or a sanitizer's allocator replaces it. Takes the allocator's locks: call it once a frame,
+    /// not in a loop.
+    std::optional<HeapUsage> heapUsage();
 }  // namespace trav::online
