@@ -447,7 +447,7 @@ namespace trav::planners
                             at = curves::PlanarCurveModel::pose(cost_probe);
                         }
                         chords += std::hypot(at.x - previous.x, at.y - previous.y);
-                        integral += detail::segmentIntegral(field, previous.x, previous.y, at.x, at.y);
+                        integral += curves::segmentIntegral(field, previous.x, previous.y, at.x, at.y);
                         previous = at;
                     }
                     motion = chords > 0.0 ? integral * (piece_length / chords) : 0.0;

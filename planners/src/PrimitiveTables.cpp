@@ -2,76 +2,9 @@
 
 #include <algorithm>
 #include <cmath>
-#include <limits>
 
 namespace trav::planners::detail
 {
-    double segmentIntegral(const curves::PlanarCostField &field, double ax, double ay, double bx, double by)
-    {
-        const double length = std::hypot(bx - ax, by - ay);
-        if (!(length > 0.0))
-            return 0.0;
-        const double r = field.resolution;
-        // Continuous cell coordinates.
-        const double pax = (ax - field.origin_x) / r;
-        const double pay = (ay - field.origin_y) / r;
-        const double pbx = (bx - field.origin_x) / r;
-        const double pby = (by - field.origin_y) / r;
-        const double dirx = pbx - pax;
-        const double diry = pby - pay;
-        const auto valueOf = [&field](long cx, long cy) -> double {
-            if (cx < 0 || cy < 0 || cx >= field.size_x || cy >= field.size_y)
-                return field.outside_cost;
-            return field.state_cost[static_cast<std::size_t>(cy) * static_cast<std::size_t>(field.size_x) +
-                                    static_cast<std::size_t>(cx)];
-        };
-        long cx = static_cast<long>(std::floor(pax));
-        long cy = static_cast<long>(std::floor(pay));
-        // Most primitive chords stay inside one cell: the walk below would give value x length too.
-        if (cx == static_cast<long>(std::floor(pbx)) && cy == static_cast<long>(std::floor(pby)))
-            return valueOf(cx, cy) * length;
-        constexpr double kInfinity = std::numeric_limits<double>::infinity();
-        const int step_x = dirx > 0.0 ? 1 : (dirx < 0.0 ? -1 : 0);
-        const int step_y = diry > 0.0 ? 1 : (diry < 0.0 ? -1 : 0);
-        const auto firstCrossing = [](double p, double d, long c, int step) {
-            if (step == 0)
-                return kInfinity;
-            const double boundary = step > 0 ? static_cast<double>(c + 1) : static_cast<double>(c);
-            return (boundary - p) / d;
-        };
-        double t_next_x = firstCrossing(pax, dirx, cx, step_x);
-        double t_next_y = firstCrossing(pay, diry, cy, step_y);
-        const double t_delta_x = step_x != 0 ? 1.0 / std::abs(dirx) : kInfinity;
-        const double t_delta_y = step_y != 0 ? 1.0 / std::abs(diry) : kInfinity;
-        double t = 0.0;
-        double integral = 0.0;
-        const long max_cells = static_cast<long>(std::abs(dirx) + std::abs(diry)) + 4;
-        for (long i = 0; i < max_cells && t < 1.0; ++i)
-        {
-            const double t_exit = std::min({t_next_x, t_next_y, 1.0});
-            const double piece = (t_exit - t) * length;
-            if (piece > 0.0)
-            {
-                const double value = valueOf(cx, cy);
-                integral += std::isinf(value) ? value : value * piece;
-            }
-            t = t_exit;
-            if (t >= 1.0)
-                break;
-            if (t_next_x <= t_next_y)
-            {
-                cx += step_x;
-                t_next_x += t_delta_x;
-            }
-            else
-            {
-                cy += step_y;
-                t_next_y += t_delta_y;
-            }
-        }
-        return integral;
-    }
-
     namespace
     {
         /// The primitive's pose at fraction t of its length, in the frame of its start (heading 0).
@@ -190,7 +123,7 @@ namespace trav::planners::detail
         const std::size_t n = cost_begin_[slot + 1] - cost_begin_[slot];
         double integral = 0.0;
         for (std::size_t i = 1; i < n; ++i)
-            integral += segmentIntegral(field, x + pts[i - 1].dx, y + pts[i - 1].dy, x + pts[i].dx, y + pts[i].dy);
+            integral += curves::segmentIntegral(field, x + pts[i - 1].dx, y + pts[i - 1].dy, x + pts[i].dx, y + pts[i].dy);
         return integral * cost_scale_[p];
     }
 

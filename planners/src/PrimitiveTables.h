@@ -27,11 +27,6 @@ namespace trav::planners::detail
         double dyaw = 0.0;
     };
 
-    /// \brief Exact line integral of `field` along the segment (ax, ay) -> (bx, by) [m] (the field is
-    /// piecewise constant per cell, outside_cost off the grid): the same walk as trav::core's
-    /// segmentIntegral, which the traversability objective uses.
-    double segmentIntegral(const curves::PlanarCostField &field, double ax, double ay, double bx, double by);
-
     /// \brief Precomputed sample offsets of every primitive from every heading bin of one root.
     class PrimitiveTables
     {

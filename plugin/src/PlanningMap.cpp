@@ -2,6 +2,7 @@
 
 #include "trav/core/Error.h"
 #include "trav/core/GridAlgorithms.h"
+#include "trav/curves/SegmentIntegral.h"
 
 #include <algorithm>
 #include <cmath>
@@ -64,6 +65,9 @@ namespace trav::plugin
 
     double PlanningMap::polylineCost(const std::vector<curves::Pose2D> &poses, double curve_length) const
     {
+        const GridGeometry &g = geometry();
+        const curves::CellGridPlacement grid{g.resolution(), g.origin().x(), g.origin().y(), g.sizeX(), g.sizeY()};
+        const auto stateCostAt = [this](long x, long y) -> double { return state_cost_(x, y); };
         double chord_length = 0.0;
         double integral = 0.0;
         for (std::size_t i = 1; i < poses.size(); ++i)
@@ -71,7 +75,7 @@ namespace trav::plugin
             const Eigen::Vector2d a(poses[i - 1].x, poses[i - 1].y);
             const Eigen::Vector2d b(poses[i].x, poses[i].y);
             chord_length += (b - a).norm();
-            integral += segmentIntegral(state_cost_, geometry(), a, b, outside_cost_);
+            integral += curves::segmentIntegral(grid, stateCostAt, outside_cost_, a.x(), a.y(), b.x(), b.y());
         }
         // The chords are a hair shorter than the curve: scale to the curve's true length.
         return chord_length > 0.0 ? integral * (curve_length / chord_length) : 0.0;

@@ -1,1 +1,1 @@
-trav_add_test(trav_curves_tests SOURCES PlanarCurveTest.cpp LIBS trav::curves)
+trav_add_test(trav_curves_tests SOURCES PlanarCurveTest.cpp SegmentIntegralTest.cpp LIBS trav::curves)

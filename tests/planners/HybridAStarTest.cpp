@@ -219,9 +219,12 @@ namespace trav::planners::test
         }
     }
 
-    TEST(HybridAStar, HonoursTinyTimeLimits)
+    TEST(HybridAStar, StopsWithinEightExpansionsOfItsTerminationCondition)
     {
-        // 60 m x 60 m at 0.2 m (300 x 300 cells); the goal is walled in, so the search cannot finish.
+        // 60 m x 60 m at 0.2 m (300 x 300 cells); the goal is walled in, so the search cannot finish and only the
+        // termination condition ends it. A time limit is that condition on a clock; counting its polls instead
+        // makes the property exact and independent of the machine's load (the wall-clock behaviour is measured by
+        // `trav bench`, not asserted here).
         auto map = std::make_shared<GridMap>(60.0, 60.0, 0.2);
         map->block(48.0, 48.0, 58.0, 49.0);
         map->block(48.0, 57.0, 58.0, 58.0);
@@ -230,13 +233,20 @@ namespace trav::planners::test
         for (const Space kind : {Space::SE2, Space::ReedsShepp})
         {
             const World w = makeWorld(kind, map, 5.0);
-            for (const double limit : {0.002, 0.05})
+            for (const unsigned allowed_polls : {1u, 5u, 200u})
             {
                 auto planner = makePlanner(w);
-                const Result r = run(w, planner, makeProblem(w, 5.0, 5.0, 0.0, 53.0, 53.0, 0.0), limit);
-                EXPECT_LE(r.seconds, 1.5 * limit + 0.02) << "limit " << limit;
-                EXPECT_TRUE(r.status == ob::PlannerStatus::APPROXIMATE_SOLUTION ||
-                            r.status == ob::PlannerStatus::TIMEOUT);
+                planner->setProblemDefinition(makeProblem(w, 5.0, 5.0, 0.0, 53.0, 53.0, 0.0));
+                planner->setup();
+                unsigned polls = 0;
+                const ob::PlannerTerminationCondition ptc([&] { return ++polls > allowed_polls; });
+                const ob::PlannerStatus status = planner->solve(ptc);
+                EXPECT_TRUE(status == ob::PlannerStatus::APPROXIMATE_SOLUTION || status == ob::PlannerStatus::TIMEOUT)
+                    << status.asString();
+                // The search polls the condition every 8 expansions (and inside the heuristic's lazy search), and
+                // returns at the first true.
+                EXPECT_LE(planner->expandedNodeCount(), 8u * (allowed_polls + 1)) << "polls allowed " << allowed_polls;
+                EXPECT_EQ(polls, allowed_polls + 1);
             }
         }
     }

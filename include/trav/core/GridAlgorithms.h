@@ -1,7 +1,7 @@
 #pragma once
 /// \file
-/// \brief Algorithms on grid layers: the exact Euclidean distance transform and exact line integrals of
-/// a piecewise-constant field along segments.
+/// \brief Algorithms on grid layers: the exact Euclidean distance transform. (The exact line integral of a
+/// cell field along a segment is trav/curves/SegmentIntegral.h: the objective and the planners share it.)
 
 #include "trav/core/GridGeometry.h"
 #include "trav/core/TraversabilityMap.h"
@@ -17,14 +17,4 @@ namespace trav
     /// \return per cell, the distance [m] between its centre and the centre of the nearest blocked cell
     /// (0 on blocked cells); +infinity everywhere when no cell is blocked.
     FloatLayer euclideanDistanceTransform(const MaskLayer &blocked, double resolution);
-
-    /// \brief Exact integral of a piecewise-constant field along the segment a -> b [m].
-    ///
-    /// The field has value `field(x, y)` inside cell (x, y) of `geometry` and `outside_value` off the grid.
-    /// The segment is walked cell by cell (Amanatides & Woo), so the result is the exact line integral
-    /// (sum over crossed cells of value * length inside the cell) [field units * m]; on a cell boundary
-    /// the cell on the far side of the boundary counts, consistent with GridGeometry::cellOf. A field
-    /// value of +infinity makes the integral +infinity when the segment has positive length in that cell.
-    double segmentIntegral(const FloatLayer &field, const GridGeometry &geometry, const Eigen::Vector2d &a,
-                           const Eigen::Vector2d &b, double outside_value);
 }  // namespace trav

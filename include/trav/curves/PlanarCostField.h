@@ -12,7 +12,9 @@
 /// with si->isValid. Anything else still works through motionCost() / checkMotion().
 
 #include "trav/curves/PlanarCurve.h"
+#include "trav/curves/SegmentIntegral.h"
 
+#include <cstddef>
 #include <vector>
 
 namespace trav::curves
@@ -37,6 +39,18 @@ namespace trav::curves
             return size_x <= 0 || size_y <= 0 || !(resolution > 0.0) || !(integration_step > 0.0);
         }
     };
+
+    /// \brief The exact line integral of `field` along (ax, ay) -> (bx, by) [m] (outside_cost off the grid): the
+    /// walk of SegmentIntegral.h, the one PlanarCostFieldSource's motionCost() contract is stated in.
+    inline double segmentIntegral(const PlanarCostField &field, double ax, double ay, double bx, double by)
+    {
+        const CellGridPlacement grid{field.resolution, field.origin_x, field.origin_y, field.size_x, field.size_y};
+        const auto value_of = [&field](long x, long y) -> double {
+            return field.state_cost[static_cast<std::size_t>(y) * static_cast<std::size_t>(field.size_x) +
+                                    static_cast<std::size_t>(x)];
+        };
+        return segmentIntegral(grid, value_of, field.outside_cost, ax, ay, bx, by);
+    }
 
     /// \brief Implemented by objectives (next to ompl::base::OptimizationObjective) whose costs are fully
     /// described by a PlanarCostField `f`:
