@@ -210,7 +210,10 @@ namespace trav::app
         plans_csv << "stem,solved,exact,cost,length_m,time_s,note\n";
         const std::vector<std::string> stages = {"bev",       "inference",      "prototypes", "traversability",
                                                  "obstacles", "obstacles_wait", "publish",    "end_to_end"};
-        std::ostringstream frames_csv;  // one row per frame: what a soak or a profile looks at
+        // One row per frame (what a soak or a profile looks at), streamed into the run's staged folder: a run of
+        // 10^5 frames holds no growing table in memory.
+        const std::string frames_csv_path = (fs::path(options.out) / "frame_timings.csv").string();
+        std::ofstream frames_csv(frames_csv_path);
         frames_csv << "stem";
         for (const std::string &stage : stages)
             frames_csv << ',' << stage << "_ms";
@@ -334,7 +337,9 @@ namespace trav::app
         }
         if (options.goal)
             io::writeTextFileAtomically((out / "plans.csv").string(), plans_csv.str());
-        io::writeTextFileAtomically((out / "frame_timings.csv").string(), frames_csv.str());
+        frames_csv.close();
+        if (!frames_csv)
+            throw InputError(frames_csv_path + ": cannot write the per-frame timings");
         nlohmann::ordered_json run;
         run["drive"] = drive.folder();
         run["method"] = options.method.empty() ? "trav-" + std::string(online::toString(options.mode)) : options.method;

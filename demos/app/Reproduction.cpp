@@ -159,7 +159,17 @@ namespace trav::app
 
             ReproductionOptions options_;
             ReproductionProgress progress_;
-            fs::path root_;
+            fs::path root_;  ///< the staging folder the run writes in (renamed onto options_.out at the end)
+
+            /// \brief `path` as it will be once the run is committed (under options_.out, not the staging folder):
+            /// what report.md's commands show, so that each can be run again.
+            std::string shown(const fs::path &path) const
+            {
+                const fs::path relative = path.lexically_relative(root_);
+                if (relative.empty() || *relative.begin() == "..")
+                    return path.string();
+                return (fs::path(options_.out) / relative).string();
+            }
             Scale scale_;
             int step_ = 0;
             int steps_ = 0;
@@ -178,9 +188,10 @@ namespace trav::app
             o.frames = frames;
             o.lidar_rate_hz = scale_.lidar_rate_hz;
             sim::simulateDrive(o, folder.string());
+            io::markComplete(folder.string());
             std::ostringstream command;
             command << "trav simulate --scenario " << sim::toString(scenario) << " --seed " << seed << " --frames "
-                    << frames << " --lidar-rate " << scale_.lidar_rate_hz << " --out " << folder.string();
+                    << frames << " --lidar-rate " << scale_.lidar_rate_hz << " --out " << shown(folder);
             commands_.push_back(command.str());
         }
 
@@ -188,7 +199,8 @@ namespace trav::app
         {
             step("BEV + labels of " + drive_folder.filename().string());
             dataset::buildDataset(drive::Drive::open(drive_folder.string()), out.string());
-            commands_.push_back("trav bev --drive " + drive_folder.string() + " --out " + out.string());
+            io::markComplete(out.string());
+            commands_.push_back("trav bev --drive " + shown(drive_folder) + " --out " + shown(out));
         }
 
         fs::path Reproduction::train(const learning::TrainingConfig &config, const fs::path &data, const std::string &name)
@@ -213,8 +225,9 @@ namespace trav::app
                 online::saveTrainingSetPrototypes(online::trainingPrototypes(out.string(), {data.string()}, prototypes),
                                                   out.string());
             }
-            commands_.push_back("trav train --data " + data.string() + " --config " + config_file.string() + " --out " +
-                                out.string());
+            io::markComplete(out.string());
+            commands_.push_back("trav train --data " + shown(data) + " --config " + shown(config_file) + " --out " +
+                                shown(out));
             return out;
         }
 
@@ -238,9 +251,10 @@ namespace trav::app
             o.layer.obstacle_override = obstacle_override;
             o.method = name;
             runLiveDrive(o);
-            commands_.push_back("trav run --drive " + o.drive + " --model " + o.model + " --prototypes " +
-                                online::toString(mode) + (o.bank.empty() ? "" : " --bank " + o.bank) +
-                                (obstacle_override ? "" : " --no-obstacle-override") + " --out " + o.out);
+            io::markComplete(o.out);
+            commands_.push_back("trav run --drive " + shown(o.drive) + " --model " + shown(o.model) + " --prototypes " +
+                                online::toString(mode) + (o.bank.empty() ? "" : " --bank " + shown(o.bank)) +
+                                (obstacle_override ? "" : " --no-obstacle-override") + " --out " + shown(o.out));
             return o.out;
         }
 
@@ -255,7 +269,9 @@ namespace trav::app
             o.threads = options_.threads;
             o.method = name;
             predictOffline(o);
-            commands_.push_back("trav predict --data " + o.data + " --model " + o.model + " --out " + o.out);
+            io::markComplete(o.out);
+            commands_.push_back("trav predict --data " + shown(o.data) + " --model " + shown(o.model) + " --out " +
+                                shown(o.out));
             return o.out;
         }
 
@@ -266,7 +282,7 @@ namespace trav::app
             scoring.method = method;
             const eval::DriveEvaluation evaluation = eval::scoreDrive(drive_folder.string(), prediction.string(), scoring);
             eval::writeEvaluation(evaluation, (prediction / "eval").string());
-            commands_.push_back("trav eval --drive " + drive_folder.string() + " --pred " + prediction.string());
+            commands_.push_back("trav eval --drive " + shown(drive_folder) + " --pred " + shown(prediction));
             const eval::BinaryMetrics &m = evaluation.metrics;
             ReproductionRow row;
             row.table = table;

@@ -56,19 +56,20 @@ namespace trav::learning
             std::int64_t step = 0;
             double lambda = 0, l_contrast = 0, l_cluster = 0, l_unlabel = 0, loss = 0, lr = 0;
             double val_auroc = kNaN;  ///< on an epoch's last step when it was validated, else NaN (empty in the file)
+            double l_colour = 0;      ///< LossConfig::colour_invariance's term (unweighted); last, so older files read
         };
 
         std::string lossesCsv(const std::vector<StepLog> &log)
         {
             std::ostringstream csv;
-            csv << "epoch,step,lambda,l_contrast,l_cluster,l_unlabel,loss,lr,val_auroc\n" << std::setprecision(9);
+            csv << "epoch,step,lambda,l_contrast,l_cluster,l_unlabel,loss,lr,val_auroc,l_colour\n" << std::setprecision(9);
             for (const auto &s : log)
             {
                 csv << s.epoch << "," << s.step << "," << s.lambda << "," << s.l_contrast << "," << s.l_cluster << ","
                     << s.l_unlabel << "," << s.loss << "," << s.lr << ",";
                 if (std::isfinite(s.val_auroc))
                     csv << s.val_auroc;
-                csv << "\n";
+                csv << "," << s.l_colour << "\n";
             }
             return csv.str();
         }
@@ -101,6 +102,8 @@ namespace trav::learning
                     s.lr = std::stod(fields[7]);
                     if (fields.size() > 8 && !fields[8].empty())
                         s.val_auroc = std::stod(fields[8]);
+                    if (fields.size() > 9 && !fields[9].empty())
+                        s.l_colour = std::stod(fields[9]);
                     log.push_back(s);
                 }
                 catch (const std::exception &)
@@ -432,7 +435,11 @@ namespace trav::learning
                         l_unlabel = unlabelLoss(z_unlabel, prototypes_trav, prototypes_untrav, config_.loss.sigma,
                                                 generator);  // eq. 9-11
                 }
-                const at::Tensor loss = l_contrast + lambda * (l_cluster + l_unlabel);  // eq. 12
+                at::Tensor l_colour = zero;
+                if (terms.colour_invariance > 0.0)  // not the paper's: see LossConfig::colour_invariance
+                    l_colour = colourInvarianceLoss(net, input, features, most, generator);
+                const at::Tensor loss =
+                    l_contrast + lambda * (l_cluster + l_unlabel) + terms.colour_invariance * l_colour;  // eq. 12 (+)
                 StepLog entry;
                 entry.epoch = epoch;
                 entry.step = step + 1;
@@ -440,6 +447,7 @@ namespace trav::learning
                 entry.l_contrast = l_contrast.item<double>();
                 entry.l_cluster = l_cluster.item<double>();
                 entry.l_unlabel = l_unlabel.item<double>();
+                entry.l_colour = l_colour.item<double>();
                 entry.loss = loss.item<double>();
                 if (!std::isfinite(entry.loss) || !std::isfinite(entry.l_cluster) || !std::isfinite(entry.l_unlabel))
                 {

@@ -100,6 +100,8 @@ namespace trav::learning
             return problem("loss.pixels_per_class", "in [2, 1e6]", pixels_per_class);
         if (warmup_epochs < 0)
             return problem("loss.warmup_epochs", ">= 0", warmup_epochs);
+        if (!(colour_invariance >= 0.0 && colour_invariance <= 100.0))
+            return problem("loss.colour_invariance", "in [0, 100]", colour_invariance);
         if (!use_contrast && !use_cluster && !use_unlabel)
             return "loss.use_contrast, use_cluster, use_unlabel: at least one loss term must be on";
         return "";
@@ -165,6 +167,9 @@ namespace trav::learning
         if (method == TrainingMethod::JungMaskContrast && (loss.use_cluster || loss.use_unlabel || !loss.use_contrast))
             return "loss.use_contrast / use_cluster / use_unlabel: method jung-mask-contrast trains L_contrast only "
                    "(set use_contrast: true, use_cluster: false, use_unlabel: false)";
+        if (loss.colour_invariance > 0.0 && (method != TrainingMethod::Trav || network.channels != InputChannels::RgbAndGeometry))
+            return "loss.colour_invariance: needs network.input_channels rgb+geometry and training.method trav (it is " +
+                   toString(network.channels) + ", " + toString(method) + ")";
         if (epochs < 1 || epochs > 100000)
             return problem("training.epochs", "in [1, 100000]", epochs);
         if (batch_size < 1 || batch_size > 4096)
@@ -237,6 +242,7 @@ namespace trav::learning
             s.read("use_contrast", c.loss.use_contrast);
             s.read("use_cluster", c.loss.use_cluster);
             s.read("use_unlabel", c.loss.use_unlabel);
+            s.read("colour_invariance", c.loss.colour_invariance);
             s.rejectUnknown();
         }
         {
@@ -308,6 +314,7 @@ namespace trav::learning
         y << YAML::Key << "use_contrast" << YAML::Value << c.loss.use_contrast;
         y << YAML::Key << "use_cluster" << YAML::Value << c.loss.use_cluster;
         y << YAML::Key << "use_unlabel" << YAML::Value << c.loss.use_unlabel;
+        y << YAML::Key << "colour_invariance" << YAML::Value << c.loss.colour_invariance;
         y << YAML::EndMap;
         y << YAML::Key << "augmentation" << YAML::Value << YAML::BeginMap;
         y << YAML::Key << "flips" << YAML::Value << c.augmentation.flips;

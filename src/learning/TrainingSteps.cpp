@@ -75,6 +75,39 @@ namespace trav::learning
         return features.index_select(0, ids.index_select(0, pick).to(features.device()));
     }
 
+    at::Tensor colourInvarianceLoss(TraversabilityNet &net, const at::Tensor &input, const at::Tensor &features,
+                                    int most, at::Generator &generator)
+    {
+        const int64_t batch = input.size(0), rows = input.size(2), cols = input.size(3);
+        const at::TensorOptions on_cpu = at::TensorOptions().dtype(at::kFloat);
+        at::Tensor stripped = input.clone();
+        at::Tensor in_box = at::zeros({batch, rows, cols}, on_cpu.dtype(at::kBool));
+        const auto uniform = [&generator]() { return at::rand({1}, generator, at::TensorOptions().dtype(at::kDouble)).item<double>(); };
+        for (int64_t b = 0; b < batch; ++b)
+        {
+            const auto side = [&](int64_t n) { return std::max<int64_t>(1, std::llround(n * (0.3 + 0.7 * uniform()))); };
+            const int64_t box_rows = side(rows), box_cols = side(cols);
+            const int64_t row0 = static_cast<int64_t>(uniform() * static_cast<double>(rows - box_rows + 1));
+            const int64_t col0 = static_cast<int64_t>(uniform() * static_cast<double>(cols - box_cols + 1));
+            at::Tensor box = stripped.select(0, b).slice(1, row0, row0 + box_rows).slice(2, col0, col0 + box_cols);
+            box.slice(0, 0, 3).zero_();
+            box.select(0, kColouredChannel).zero_();
+            in_box.select(0, b).slice(0, row0, row0 + box_rows).slice(1, col0, col0 + box_cols).fill_(true);
+        }
+        const at::Tensor was_coloured = input.select(1, kColouredChannel).gt(0.5).cpu();
+        const at::Tensor ids = in_box.logical_and(was_coloured).reshape({-1}).nonzero().squeeze(1);
+        if (ids.size(0) == 0)
+            return features.sum() * 0.0;
+        at::Tensor pick = ids;
+        if (ids.size(0) > most)
+            pick = ids.index_select(0, at::randperm(ids.size(0), generator, at::TensorOptions().dtype(at::kLong)).slice(0, 0, most));
+        pick = pick.to(features.device());
+        const int64_t d = features.size(1);
+        const at::Tensor target = features.index_select(0, pick).detach();
+        const at::Tensor colourless = net->forward(stripped).permute({0, 2, 3, 1}).reshape({-1, d}).index_select(0, pick);
+        return (1.0 - (colourless * target).sum(1)).mean();
+    }
+
     double setLearningRate(torch::optim::Adam &optimizer, double lr)
     {
         for (auto &group : optimizer.param_groups())

@@ -6,6 +6,7 @@
 #include "trav/learning/BevDataset.h"
 #include "trav/learning/Trainer.h"
 #include "trav/learning/TrainingConfig.h"
+#include "trav/learning/TraversabilityNet.h"
 
 #include <ATen/core/Generator.h>
 #include <ATen/core/Tensor.h>
@@ -23,6 +24,13 @@ namespace trav::learning
 
     /// \brief Up to `most` rows of `features` [P, D] where `mask` [P] holds, drawn without replacement.
     at::Tensor samplePixels(const at::Tensor &features, const at::Tensor &mask, int most, at::Generator &generator);
+
+    /// \brief LossConfig::colour_invariance's term for a batch: `input` [B, C, H, W] (rgb+geometry) is run again
+    /// through `net` with the colour of one random box per frame removed (each side 30-100 % of the frame's);
+    /// at up to `most` cells of the boxes that had colour, 1 - cosine between those features and `features`
+    /// (the full input's, [B H W, D], unit rows; not differentiated through). 0 (attached) without such cells.
+    at::Tensor colourInvarianceLoss(TraversabilityNet &net, const at::Tensor &input, const at::Tensor &features,
+                                    int most, at::Generator &generator);
 
     /// \brief Sets Adam's rate in every parameter group; returns it.
     double setLearningRate(torch::optim::Adam &optimizer, double lr);

@@ -60,6 +60,13 @@ namespace trav::app
                                  "trav simulate --scenario offroad-winter --seed 101", "trav train --data", "trav eval --drive",
                                  "LibTorch"})
             EXPECT_NE(report.find(text), std::string::npos) << text;
+        // The commands can be run again as shown: they name the folders under --out (not the staging folder the run
+        // wrote in), and every folder they wrote is complete, so that the next command of the list accepts it.
+        EXPECT_EQ(report.find(".partial-"), std::string::npos);
+        EXPECT_NE(report.find("trav bev --drive " + (out / "drives").string()), std::string::npos);
+        for (const char *kind : {"drives", "bev", "models", "runs"})
+            for (const auto &entry : fs::directory_iterator(out / kind))
+                EXPECT_TRUE(fs::is_regular_file(entry.path() / "trav.complete")) << entry.path();
         const cv::Mat figure = cv::imread((out / "qualitative.png").string());
         EXPECT_EQ(figure.cols, 5 * 200);  // BEV, ground truth, Schmid, Jung, ours
         EXPECT_EQ(figure.rows, 4 * 200);  // one row per scenario

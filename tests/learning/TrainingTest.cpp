@@ -19,6 +19,7 @@
 #include <filesystem>
 #include <fstream>
 #include <numeric>
+#include <sstream>
 
 namespace trav::learning
 {
@@ -162,10 +163,17 @@ namespace trav::learning
         std::ifstream losses(fs::path(out) / "losses.csv");
         std::string line;
         std::getline(losses, line);
-        EXPECT_EQ(line, "epoch,step,lambda,l_contrast,l_cluster,l_unlabel,loss,lr,val_auroc");
+        EXPECT_EQ(line, "epoch,step,lambda,l_contrast,l_cluster,l_unlabel,loss,lr,val_auroc,l_colour");
         std::vector<std::pair<int, std::string>> rows;
         while (std::getline(losses, line))
-            rows.emplace_back(std::stoi(line.substr(0, line.find(','))), line.substr(line.rfind(',') + 1));
+        {
+            std::vector<std::string> fields;
+            std::istringstream row(line);
+            for (std::string field; std::getline(row, field, ',');)
+                fields.push_back(field);
+            ASSERT_EQ(fields.size(), 10u) << line;
+            rows.emplace_back(std::stoi(fields[0]), fields[8]);
+        }
         ASSERT_FALSE(rows.empty());
         double best = -1;
         int validated = 0;
@@ -292,6 +300,59 @@ namespace trav::learning
         EXPECT_TRUE(rgb_only.input.equal(original.input.slice(0, 0, 3)));
         a.colour_dropout = 1.5;
         EXPECT_NE(a.validate().find("augmentation.colour_dropout"), std::string::npos);
+    }
+
+    TEST(ColourInvariance, IsZeroForANetworkBlindToColourAndPositiveForOneThatSeesIt)
+    {
+        at::manual_seed(5);
+        NetworkConfig config = tinyTraining().network;
+        config.channels = InputChannels::RgbAndGeometry;
+        TraversabilityNet net(config);
+        net->train();
+        at::Tensor input = at::rand({2, 9, kSize, kSize});
+        input.select(1, kColouredChannel).fill_(1.0);
+        at::Generator generator = at::detail::createCPUGenerator(11);
+        const auto loss = [&] {
+            const at::Tensor features = net->forward(input).permute({0, 2, 3, 1}).reshape({-1, config.feature_dim});
+            return colourInvarianceLoss(net, input, features, 512, generator);
+        };
+        const at::Tensor seeing = loss();
+        EXPECT_GT(seeing.item<double>(), 1e-4);  // the untrained network's features depend on colour
+        EXPECT_LE(seeing.item<double>(), 2.0);   // 1 - cosine of unit rows
+        seeing.backward();
+        bool any_gradient = false;
+        for (const at::Tensor &p : net->parameters())
+            any_gradient = any_gradient || (p.grad().defined() && p.grad().abs().sum().item<double>() > 0.0);
+        EXPECT_TRUE(any_gradient);
+        {
+            // Blind to colour: the first convolution's weights on R, G, B and "coloured" are 0, so removing the
+            // colour changes nothing (batch norm included: the same activations give the same statistics).
+            at::NoGradGuard no_grad;
+            bool zeroed = false;
+            for (at::Tensor &p : net->parameters())
+                if (!zeroed && p.dim() == 4 && p.size(1) == 9)
+                {
+                    p.slice(1, 0, 3).zero_();
+                    p.select(1, kColouredChannel).zero_();
+                    zeroed = true;
+                }
+            ASSERT_TRUE(zeroed);
+        }
+        EXPECT_NEAR(loss().item<double>(), 0.0, 1e-5);
+        // No coloured cell: nothing to compare, an attached 0.
+        input.select(1, kColouredChannel).zero_();
+        const at::Tensor none = loss();
+        EXPECT_EQ(none.item<double>(), 0.0);
+        EXPECT_TRUE(none.requires_grad());
+
+        TrainingConfig rgb_only = tinyTraining();
+        rgb_only.loss.colour_invariance = 1.0;
+        rgb_only.network.channels = InputChannels::Rgb;
+        EXPECT_NE(rgb_only.validate().find("loss.colour_invariance"), std::string::npos);
+        rgb_only.network.channels = InputChannels::RgbAndGeometry;
+        EXPECT_EQ(rgb_only.validate(), "");
+        rgb_only.loss.colour_invariance = -1.0;
+        EXPECT_NE(rgb_only.validate().find("loss.colour_invariance"), std::string::npos);
     }
 
     TEST(Trainer, ResumesFromTheCheckpoint)

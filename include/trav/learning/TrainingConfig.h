@@ -40,6 +40,13 @@ namespace trav::learning
         bool use_contrast = true;
         bool use_cluster = true;
         bool use_unlabel = true;
+        /// \brief Weight (>= 0; 0 = off, the paper) of a colour-invariance term added to eq. 12: each frame is
+        /// run a second time with the colour of a random box removed (R, G, B and "coloured" = 0 there, geometry
+        /// kept), and the features of its cells that had colour must stay those of the full frame (1 - cosine to
+        /// the full frame's features, which are not pulled towards them). rgb+geometry input only. Why: a
+        /// forward camera colours a third of a live BEV while the wheels' prototypes always come from coloured
+        /// cells, so without it the uncoloured two thirds score low whatever they are (docs/BENCHMARKS.md).
+        double colour_invariance = 0.0;
 
         std::string validate() const;
     };
