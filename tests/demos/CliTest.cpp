@@ -92,7 +92,8 @@ namespace trav
         EXPECT_TRUE(summary["collision_free"].get<bool>());
         // Around the top end of the wall (y = 20 m): two legs of about 18 m, not the 30 m straight line.
         EXPECT_GT(summary["length_m"].get<double>(), 36.0);
-        EXPECT_GE(summary["cost"].get<double>(), summary["length_m"].get<double>());
+        // State costs are >= 1 per metre, so the cost is at least the length (equal on free cells, up to rounding).
+        EXPECT_GE(summary["cost"].get<double>(), summary["length_m"].get<double>() * (1.0 - 1e-12));
         EXPECT_TRUE(fs::exists(out() + "/plan.png"));
 
         std::ifstream csv(out() + "/path.csv");

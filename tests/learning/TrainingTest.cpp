@@ -325,18 +325,25 @@ namespace trav::learning
             any_gradient = any_gradient || (p.grad().defined() && p.grad().abs().sum().item<double>() > 0.0);
         EXPECT_TRUE(any_gradient);
         {
-            // Blind to colour: the first convolution's weights on R, G, B and "coloured" are 0, so removing the
-            // colour changes nothing (batch norm included: the same activations give the same statistics).
+            // Blind to colour: the weights on R, G, B and "coloured" of the two convolutions that see the input (the
+            // stem, and the full-resolution decoder stage, whose skip connection is the input itself, its last 9
+            // channels) are 0, so removing the colour changes nothing (batch norm included: the same activations
+            // give the same statistics).
             at::NoGradGuard no_grad;
-            bool zeroed = false;
-            for (at::Tensor &p : net->parameters())
-                if (!zeroed && p.dim() == 4 && p.size(1) == 9)
-                {
-                    p.slice(1, 0, 3).zero_();
-                    p.select(1, kColouredChannel).zero_();
-                    zeroed = true;
-                }
-            ASSERT_TRUE(zeroed);
+            int zeroed = 0;
+            for (auto &named : net->named_parameters())
+            {
+                at::Tensor &p = named.value();
+                const bool stem = named.key().find("encoder.stem.") == 0;
+                const bool full_resolution = named.key().find("decoder.up0.0.") == 0;
+                if (p.dim() != 4 || !(stem || full_resolution))
+                    continue;
+                const int64_t first_input = p.size(1) - 9;
+                p.slice(1, first_input, first_input + 3).zero_();
+                p.select(1, first_input + kColouredChannel).zero_();
+                ++zeroed;
+            }
+            ASSERT_EQ(zeroed, 2);
         }
         EXPECT_NEAR(loss().item<double>(), 0.0, 1e-5);
         // No coloured cell: nothing to compare, an attached 0.
