@@ -2,6 +2,8 @@
 # network and run small enough to train in about two minutes on a 2-core CPU. Not for results: use
 # configs/cpu.yaml (CPU) or configs/paper.yaml (the paper's values) for those.
 # Read by trav::learning::loadTrainingConfig (include/trav/learning/TrainingConfig.h documents every field).
+# loss.colour_invariance 1 as in configs/cpu.yaml (the demo's eval AUROC 0.854 -> 0.872, 1 min 26 s -> 1 min 52 s:
+# docs/BENCHMARKS.md, "Colour the camera did not see").
 network:
   backbone: resnet18
   input_channels: rgb+geometry
@@ -20,6 +22,7 @@ loss:
   recluster_every_steps: 10
   pixels_per_class: 256
   warmup_epochs: 4
+  colour_invariance: 1
 augmentation:
   flips: true
   rotations: true
