@@ -4,6 +4,7 @@
 
 #include <cmath>
 #include <sstream>
+#include <stdexcept>
 
 namespace trav
 {
@@ -26,7 +27,7 @@ namespace trav
             std::ostringstream message;
             message << what << ": cell (" << cell.x << ", " << cell.y << ") is off the " << geometry_.sizeX()
                     << " x " << geometry_.sizeY() << " grid";
-            throw InputError(message.str());
+            throw std::out_of_range(message.str());  // the caller's indexing, not the user's input
         }
     }
 

@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <stdexcept>
 
 namespace trav
 {
@@ -49,8 +50,8 @@ namespace trav
         TraversabilityMap m(GridGeometry(1.0, {0.0, 0.0}, 2, 2));
         EXPECT_THROW(m.setObserved({0, 0}, 1.5F), InputError);
         EXPECT_THROW(m.setObserved({0, 0}, std::nanf("")), InputError);
-        EXPECT_THROW(m.setObserved({2, 0}, 0.5F), InputError);
-        EXPECT_THROW(m.probability({0, -1}), InputError);
+        EXPECT_THROW(m.setObserved({2, 0}, 0.5F), std::out_of_range);  // indexing off the grid: a bug, not input
+        EXPECT_THROW(m.probability({0, -1}), std::out_of_range);
         FloatLayer p = FloatLayer::Constant(2, 2, 0.5F);
         MaskLayer observed = MaskLayer::Ones(2, 2);
         MaskLayer lethal = MaskLayer::Zero(2, 2);

@@ -48,13 +48,14 @@ namespace trav
             return geometry_;
         }
 
-        /// \name Cell access (the cell must be on the grid; checked with an exception)
+        /// \name Cell access (the cell must be on the grid: a cell off it is the caller's bug, std::out_of_range)
         /// @{
         float probability(const CellIndex &cell) const;
         bool observed(const CellIndex &cell) const;
         bool lethal(const CellIndex &cell) const;
         /// \brief Marks a cell observed with traversability probability p in [0, 1] (finite) and a lethal
-        /// flag. \throws InputError for p outside [0, 1] or NaN, or a cell off the grid.
+        /// flag. \throws InputError for p outside [0, 1] or NaN (a value from data); std::out_of_range for a
+        /// cell off the grid.
         void setObserved(const CellIndex &cell, float probability, bool lethal = false);
         /// \brief Marks a cell unobserved (probability 0, not lethal).
         void setUnobserved(const CellIndex &cell);
