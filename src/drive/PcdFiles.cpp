@@ -388,32 +388,30 @@ namespace trav::drive::detail
             return true;
         }
 
+        /// Calls `visit(T{})` with the C++ type of the field's values (TYPE F / I / U and SIZE, both checked by
+        /// checkFieldDescriptions()): the one place that maps PCD's types to C++ ones.
+        template <typename Visit>
+        auto visitValueType(const FieldLayout &field, Visit &&visit)
+        {
+            if (field.type == 'F')
+                return field.size == 4 ? visit(float{}) : visit(double{});
+            const bool is_signed = field.type == 'I';
+            switch (field.size)
+            {
+                case 1: return is_signed ? visit(std::int8_t{}) : visit(std::uint8_t{});
+                case 2: return is_signed ? visit(std::int16_t{}) : visit(std::uint16_t{});
+                case 4: return is_signed ? visit(std::int32_t{}) : visit(std::uint32_t{});
+                default: return is_signed ? visit(std::int64_t{}) : visit(std::uint64_t{});
+            }
+        }
+
         /// One ascii value as its field's type, into the point's bytes. Floats accept nan and inf (as PCL writes
         /// them); integers must be in their type's range.
         bool parseValue(std::string_view text, const FieldLayout &field, std::uint8_t *target)
         {
             if (!text.empty() && text.front() == '+')  // from_chars takes no '+'; other tools write one
                 text.remove_prefix(1);
-            switch (field.type)
-            {
-                case 'F': return field.size == 4 ? parseAs<float>(text, target) : parseAs<double>(text, target);
-                case 'I':
-                    switch (field.size)
-                    {
-                        case 1: return parseAs<std::int8_t>(text, target);
-                        case 2: return parseAs<std::int16_t>(text, target);
-                        case 4: return parseAs<std::int32_t>(text, target);
-                        default: return parseAs<std::int64_t>(text, target);
-                    }
-                default:
-                    switch (field.size)
-                    {
-                        case 1: return parseAs<std::uint8_t>(text, target);
-                        case 2: return parseAs<std::uint16_t>(text, target);
-                        case 4: return parseAs<std::uint32_t>(text, target);
-                        default: return parseAs<std::uint64_t>(text, target);
-                    }
-            }
+            return visitValueType(field, [&](auto type) { return parseAs<decltype(type)>(text, target); });
         }
 
         /// ascii: one point a line, its values separated by spaces or tabs (empty lines skipped, a carriage return
@@ -423,6 +421,9 @@ namespace trav::drive::detail
         {
             std::vector<std::uint8_t> bytes(body.points * body.point_step);
             const std::string_view text(reinterpret_cast<const char *>(file_body.data()), file_body.size());
+            std::size_t values_per_point = 0;
+            for (const FieldLayout &field : body.layout)
+                values_per_point += field.count;
             std::size_t at = 0;
             std::size_t line_number = 0;
             for (std::size_t point = 0; point < body.points;)
@@ -445,26 +446,29 @@ namespace trav::drive::detail
                 std::size_t pos = next_token(0);
                 if (pos == line.size())
                     continue;
-                const std::string where = "data line " + std::to_string(line_number) + " (point " + std::to_string(point) + ")";
+                const auto where = [&] {  // built only for an error: this loop runs once a point
+                    return "data line " + std::to_string(line_number) + " (point " + std::to_string(point) + ")";
+                };
                 std::uint8_t *point_bytes = &bytes[point * body.point_step];
                 for (const FieldLayout &field : body.layout)
                     for (std::size_t k = 0; k < field.count; ++k)
                     {
                         if (pos == line.size())
-                            failCorrupt(path, where + " has fewer values than its " + std::to_string(body.layout.size()) +
-                                                  " fields declare");
+                            failCorrupt(path, where() + " has fewer values than its fields declare (" +
+                                                  std::to_string(values_per_point) + ")");
                         std::size_t end = pos;
                         while (end < line.size() && !blank(line[end]))
                             ++end;
                         const std::string_view token = line.substr(pos, end - pos);
                         if (!parseValue(token, field, point_bytes + field.offset + k * field.size))
-                            failCorrupt(path, where + ": '" + std::string(token.substr(0, 40)) + "' is not a value of " +
+                            failCorrupt(path, where() + ": '" + std::string(token.substr(0, 40)) + "' is not a value of " +
                                                   "field '" + field.name + "' (TYPE " + field.type + ", SIZE " +
                                                   std::to_string(field.size) + ")");
                         pos = next_token(end);
                     }
                 if (pos != line.size())
-                    failCorrupt(path, where + " has more values than its fields declare");
+                    failCorrupt(path, where() + " has more values than its fields declare (" +
+                                          std::to_string(values_per_point) + ")");
                 ++point;
             }
             return bytes;
@@ -512,26 +516,7 @@ namespace trav::drive::detail
             double at(std::size_t point) const
             {
                 const std::uint8_t *bytes = body_.valueOf(field_, point);
-                switch (field_.type)
-                {
-                    case 'F': return field_.size == 4 ? valueAs<float>(bytes) : valueAs<double>(bytes);
-                    case 'I':
-                        switch (field_.size)
-                        {
-                            case 1: return valueAs<std::int8_t>(bytes);
-                            case 2: return valueAs<std::int16_t>(bytes);
-                            case 4: return valueAs<std::int32_t>(bytes);
-                            default: return valueAs<std::int64_t>(bytes);
-                        }
-                    default:
-                        switch (field_.size)
-                        {
-                            case 1: return valueAs<std::uint8_t>(bytes);
-                            case 2: return valueAs<std::uint16_t>(bytes);
-                            case 4: return valueAs<std::uint32_t>(bytes);
-                            default: return valueAs<std::uint64_t>(bytes);
-                        }
-                }
+                return visitValueType(field_, [bytes](auto type) { return valueAs<decltype(type)>(bytes); });
             }
 
         private:

@@ -79,9 +79,8 @@ namespace trav::learning
                                     int most, at::Generator &generator)
     {
         const int64_t batch = input.size(0), rows = input.size(2), cols = input.size(3);
-        const at::TensorOptions on_cpu = at::TensorOptions().dtype(at::kFloat);
         at::Tensor stripped = input.clone();
-        at::Tensor in_box = at::zeros({batch, rows, cols}, on_cpu.dtype(at::kBool));
+        at::Tensor in_box = at::zeros({batch, rows, cols}, at::TensorOptions().dtype(at::kBool));  // on the CPU
         const auto uniform = [&generator]() { return at::rand({1}, generator, at::TensorOptions().dtype(at::kDouble)).item<double>(); };
         for (int64_t b = 0; b < batch; ++b)
         {
