@@ -214,6 +214,8 @@ namespace trav::app
         // 10^5 frames holds no growing table in memory.
         const std::string frames_csv_path = (fs::path(options.out) / "frame_timings.csv").string();
         std::ofstream frames_csv(frames_csv_path);
+        if (!frames_csv)
+            throw InputError(frames_csv_path + ": cannot create the per-frame timings");
         frames_csv << "stem";
         for (const std::string &stage : stages)
             frames_csv << ',' << stage << "_ms";
@@ -304,7 +306,10 @@ namespace trav::app
             frames_csv << frame.stem;
             for (const double ms : values)
                 frames_csv << ',' << ms;
-            const std::optional<online::HeapUsage> heap = online::heapUsage();
+            // mallinfo2 walks every free chunk (4.7 ms with 10^5 of them, measured): every tenth frame only.
+            constexpr std::size_t kFramesPerHeapSample = 10;
+            const std::optional<online::HeapUsage> heap =
+                index % kFramesPerHeapSample == 0 ? online::heapUsage() : std::nullopt;
             frames_csv << ',' << result.prototypes << ',' << summary.coverage.back() << ',' << rss << ',';
             if (heap)
                 frames_csv << heap->in_use_mib << ',' << heap->kept_free_mib;

@@ -30,7 +30,7 @@ namespace trav::online
     };
 
     /// \brief The heap's usage now (glibc's mallinfo2, every thread's arena), or std::nullopt where the C library
-    /// is not glibc or a sanitizer's allocator replaces it. Takes the allocator's locks: call it once a frame,
-    /// not in a loop.
+    /// is not glibc or a sanitizer's allocator replaces it. Takes the allocator's locks and walks every free chunk
+    /// (4.7 ms with 10^5 free chunks on the VM of docs/BENCHMARKS.md): sample it, not on every frame.
     std::optional<HeapUsage> heapUsage();
 }  // namespace trav::online
