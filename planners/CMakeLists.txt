@@ -4,6 +4,7 @@ add_library(trav_planners
   src/HybridAStar.cpp
   src/LatticeIndex.cpp
   src/MotionPrimitives.cpp
+  src/CurveLengthTable.cpp
   src/ObstacleHeuristic.cpp
   src/PlannerRegistry.cpp
   src/PrimitiveTables.cpp

@@ -58,6 +58,33 @@ namespace trav::app
             std::string config_source;  ///< where the training config came from, for the report
         };
 
+        /// The config one method trains with: the network, data and schedule of `base`, the method's own losses.
+        /// loss.colour_invariance is a term of ours (LossConfig), not of the baselines' methods.
+        learning::TrainingConfig methodConfig(const learning::TrainingConfig &base, TrainingMethod method)
+        {
+            learning::TrainingConfig c = base;
+            c.method = method;
+            if (method != TrainingMethod::Trav)
+                c.loss.colour_invariance = 0.0;
+            if (method == TrainingMethod::JungMaskContrast)
+            {
+                c.loss.use_contrast = true;
+                c.loss.use_cluster = false;
+                c.loss.use_unlabel = false;
+            }
+            return c;
+        }
+
+        /// Every config the run will train with, checked before the first step (not ten minutes in).
+        void validateMethodConfigs(const learning::TrainingConfig &base, const std::string &source)
+        {
+            for (const TrainingMethod method :
+                 {TrainingMethod::Trav, TrainingMethod::SchmidAutoencoder, TrainingMethod::JungMaskContrast})
+                if (std::string problem = methodConfig(base, method).validate(); !problem.empty())
+                    throw InputError("trav reproduce: " + source + " as " + learning::toString(method) +
+                                     " trains it: " + problem);
+        }
+
         /// The full run: `trav simulate`'s sensors (10 Hz, 64 beams) and the results config (configs/cpu.yaml
         /// or `config_file`); `configs_dir`/results.yaml holds it as used (train_fraction 0.9).
         Scale fullScale(const std::string &config_file, const fs::path &configs_dir)
@@ -72,6 +99,7 @@ namespace trav::app
             scale.config.train_fraction = 0.9;  // the test drives are other worlds: nearly every training frame trains
             if (std::string problem = scale.config.validate(); !problem.empty())
                 throw InputError("trav reproduce: " + scale.config_source + ": " + problem);
+            validateMethodConfigs(scale.config, scale.config_source);
             io::writeTextFileAtomically(copy.string(), learning::toYaml(scale.config));  // what every training used
             return scale;
         }
@@ -96,26 +124,15 @@ namespace trav::app
             c.batch_size = 2;
             c.learning_rate = 2e-3;
             c.max_steps_per_epoch = 4;
+            c.loss.colour_invariance = 1.0;  // as configs/cpu.yaml: the same code path as the full run
             c.train_fraction = 0.9;  // the test drives are other worlds: nearly every training frame trains
             c.seed = 1;
+            validateMethodConfigs(c, "the built-in tiny config of --quick");
             scale.train_frames = 10;
             scale.test_frames = 6;
             scale.lidar_rate_hz = 2.0;
             scale.config_source = "the built-in tiny config of --quick";
             return scale;
-        }
-
-        learning::TrainingConfig methodConfig(const learning::TrainingConfig &base, TrainingMethod method)
-        {
-            learning::TrainingConfig c = base;
-            c.method = method;
-            if (method == TrainingMethod::JungMaskContrast)
-            {
-                c.loss.use_contrast = true;
-                c.loss.use_cluster = false;
-                c.loss.use_unlabel = false;
-            }
-            return c;
         }
 
         /// The output folder, the commands that reproduce each step, and the rows.

@@ -11,11 +11,16 @@
 #include <ompl/util/Console.h>
 
 #include <iostream>
+#include <string>
 
 int main(int argc, char **argv)
 {
     CLI::App app{"trav: self-supervised traversability and OMPL planning on it"};
     app.require_subcommand(1);
+    std::string ompl_log = "warn";
+    app.add_option("--ompl-log", ompl_log, "OMPL's messages shown (planners' statistics at info): none, error, warn, info, debug")
+        ->check(CLI::IsMember({"none", "error", "warn", "info", "debug"}))
+        ->capture_default_str();
     trav::app::CommandRunner run;
     trav::app::addPlanCommand(app, run);
     trav::app::addBenchCommand(app, run);
@@ -42,7 +47,11 @@ int main(int argc, char **argv)
         const int code = app.exit(e);
         return code == 0 ? 0 : trav::app::kExitBadInput;
     }
-    ompl::msg::setLogLevel(ompl::msg::LOG_WARN);
+    ompl::msg::setLogLevel(ompl_log == "none"    ? ompl::msg::LOG_NONE
+                           : ompl_log == "error" ? ompl::msg::LOG_ERROR
+                           : ompl_log == "info"  ? ompl::msg::LOG_INFO
+                           : ompl_log == "debug" ? ompl::msg::LOG_DEBUG
+                                                 : ompl::msg::LOG_WARN);
 #ifdef TRAV_HAVE_LEARNING
     trav::online::keepFreedMemoryForReuse();  // the network's buffers, every frame: no page faults
 #endif

@@ -5,6 +5,7 @@
 
 #include "LatticeIndex.h"
 #include "MotionPrimitives.h"
+#include "CurveLengthTable.h"
 #include "ObstacleHeuristic.h"
 #include "PrimitiveTables.h"
 
@@ -114,6 +115,7 @@ namespace trav::planners
         detail::MotionPrimitiveSet prims;
         detail::LatticeIndex index;
         detail::ObstacleHeuristic obstacle;
+        detail::CurveLengthTable curve_table;  // kept between solves: its entries hold for every goal
         bool grid_from_source = false;
         bool grid_stale = false;
         // Analytic connections to try: SE2 -> Dubins of the turning radius; Dubins -> the space's;
@@ -273,6 +275,7 @@ namespace trav::planners
             // skip solving the curve where the 2D bound exceeds it for sure (it exceeds an upper bound of
             // the curve length), since the heuristic is the max of both: the value does not change.
             double h2 = -kInf;
+            const curves::Pose2D from = curves::PlanarCurveModel::pose(state);
             if (obstacle_active)
             {
                 h2 = obstacle.lowerBound(x, y, &ptc);
@@ -283,7 +286,6 @@ namespace trav::planners
                 }
                 else if (curve.kind() != curves::CurveKind::Straight)
                 {
-                    const curves::Pose2D from = curves::PlanarCurveModel::pose(state);
                     const detail::TrigPose a{from.x, from.y, from.yaw, std::cos(from.yaw), std::sin(from.yaw)};
                     const double upper =
                         field.min_state_cost *
@@ -295,7 +297,9 @@ namespace trav::planners
                     }
                 }
             }
-            const double h = field.min_state_cost * curve.length(state, goal_state);
+            const double length =
+                curve_table.enabled() ? curve_table.length(from, goal_trig) : curve.length(state, goal_state);
+            const double h = field.min_state_cost * length;
             return better(h, h2) ? h2 : h;
         }
 
@@ -537,6 +541,8 @@ namespace trav::planners
                              &HybridAStar::getAnalyticExpansionRatio, "0.5:0.5:20.");
         declareParam<bool>("use_primitive_tables", this, &HybridAStar::setUsePrimitiveTables,
                            &HybridAStar::getUsePrimitiveTables, "0,1");
+        declareParam<bool>("use_curve_length_table", this, &HybridAStar::setUseCurveLengthTable,
+                           &HybridAStar::getUseCurveLengthTable, "0,1");
 
         addPlannerProgressProperty("expanded nodes INTEGER",
                                    [this] { return std::to_string(impl_->expanded); });
@@ -712,6 +718,12 @@ namespace trav::planners
         invalidateSetup();
     }
 
+    void HybridAStar::setUseCurveLengthTable(bool use)
+    {
+        use_curve_length_table_ = use;
+        invalidateSetup();
+    }
+
     std::size_t HybridAStar::expandedNodeCount() const
     {
         return impl_->expanded;
@@ -720,6 +732,11 @@ namespace trav::planners
     std::size_t HybridAStar::heuristicCellCount() const
     {
         return impl_->heuristic_cells;
+    }
+
+    std::size_t HybridAStar::curveLengthTableSolvedCount() const
+    {
+        return impl_->curve_table.solvedCount();
     }
 
     double HybridAStar::effectiveCellSize() const
@@ -876,6 +893,13 @@ namespace trav::planners
         im.fast_check = sampling != nullptr && sampling->checkStep() > 0.0 && sampling->checkYawStep() > 0.0;
         im.check_step = im.fast_check ? sampling->checkStep() : 0.0;
         im.check_yaw_step = im.fast_check ? sampling->checkYawStep() : 0.0;
+
+        // The table serves the heuristic's curve term only on the field path (there it is min_state_cost x
+        // the curve length); any state of the bounds lies within their diagonal of the goal.
+        if (use_curve_length_table_ && !im.field.empty())
+            im.curve_table.configure(im.curve, im.cell, im.bins, std::hypot(im.xmax - im.xmin, im.ymax - im.ymin));
+        else
+            im.curve_table.reset();
 
         im.analytic_curves.clear();
         im.dubins_space.reset();
@@ -1195,8 +1219,10 @@ namespace trav::planners
         {
             auto path = im.buildPath(im.best_node, im.best_tail);
             pdef_->addSolutionPath(path, false, 0.0, getName());
-            OMPL_INFORM("%s: %s solution of cost %g after %zu expansions (%zu heuristic cells)", getName().c_str(),
-                        solved ? "accepted" : "best (search stopped)", im.best_cost, im.expanded, im.heuristic_cells);
+            OMPL_INFORM("%s: %s solution of cost %g after %zu expansions (%zu heuristic cells; curve-length table: "
+                        "%zu solved of %zu asked since setup)",
+                        getName().c_str(), solved ? "accepted" : "best (search stopped)", im.best_cost, im.expanded,
+                        im.heuristic_cells, im.curve_table.solvedCount(), im.curve_table.askedCount());
             return ob::PlannerStatus::EXACT_SOLUTION;
         }
         auto path = im.buildPath(approx_node, {});

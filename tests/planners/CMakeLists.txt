@@ -1,5 +1,5 @@
 trav_add_test(trav_planners_tests
-  SOURCES HybridAStarTest.cpp PlannerRegistryTest.cpp ObstacleHeuristicTest.cpp
+  SOURCES HybridAStarTest.cpp PlannerRegistryTest.cpp ObstacleHeuristicTest.cpp CurveLengthTableTest.cpp
   LIBS trav::planners)
-# ObstacleHeuristicTest exercises a private helper of the library.
+# ObstacleHeuristicTest and CurveLengthTableTest exercise private helpers of the library.
 target_include_directories(trav_planners_tests PRIVATE ${PROJECT_SOURCE_DIR}/planners/src)

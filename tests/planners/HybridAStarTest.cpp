@@ -481,7 +481,8 @@ namespace trav::planners::test
             {"curvature_count", "2"},        {"step_length", "0.5"},         {"non_straight_penalty", "1.2"},
             {"reverse_penalty", "3"},        {"direction_change_penalty", "2"}, {"heuristic_weight", "1.5"},
             {"use_obstacle_heuristic", "0"}, {"analytic_expansion_ratio", "2"}, {"acceptance_factor", "1.1"},
-            {"obstacle_heuristic_downsample", "3"}, {"use_primitive_tables", "0"}};
+            {"obstacle_heuristic_downsample", "3"}, {"use_primitive_tables", "0"},
+            {"use_curve_length_table", "0"}};
         std::vector<std::string> names;
         planner.params().getParamNames(names);
         EXPECT_EQ(names.size(), values.size());

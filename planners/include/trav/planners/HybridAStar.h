@@ -108,6 +108,7 @@ namespace trav::planners
     /// | obstacle_heuristic_downsample | 1 | grid cells merged per 2D-heuristic cell along x and y (1..8); merging hides one-cell walls and gaps (a small robot's doorways): 2 made indoor queries up to 13x slower, docs/BENCHMARKS.md |
     /// | analytic_expansion_ratio | 3.5 | (> 0) larger = analytic expansion tried more often |
     /// | use_primitive_tables | true | use the precomputed primitive fast paths below when the objective / motion validator offer them |
+    /// | use_curve_length_table | true | take the heuristic's Dubins / Reeds-Shepp length from a table of lattice poses around the goal (below) |
     ///
     /// **Precomputed primitives** (`use_primitive_tables`; Dolgov et al. 2008 and nav2's Smac Hybrid-A*
     /// precompute their primitives likewise). Per root and heading bin, the world-frame offsets of the poses
@@ -129,6 +130,16 @@ namespace trav::planners
     /// for its curve distance only where the Euclidean distance, a lower bound of it, is within the threshold
     /// or below the best approximate distance so far. Other objectives and validators take the general
     /// path; `use_primitive_tables` false restores it everywhere (the searches agree: tests compare them).
+    ///
+    /// **Curve-length table** (`use_curve_length_table`, on the field path only; nav2's Smac Hybrid-A*
+    /// precomputes the same distance table). The heuristic's curve length from a state to the goal is read
+    /// from a table indexed by the state's pose in the goal's frame rounded to the lattice (cell_size along
+    /// both goal axes, heading bins), each entry the exact curve length from that lattice pose, solved the
+    /// first time it is asked for and kept between solves (the lengths depend only on the relative pose, so
+    /// they serve every goal). The rounding is the closed set's own (a pose at most cell_size / sqrt(2) [m]
+    /// and half a bin away), so the value can exceed the state's exact length by about that much; the table
+    /// covers the bounds' diagonal around the goal up to 64 MiB (mirror symmetry halves it), farther poses
+    /// are solved exactly.
     class HybridAStar : public ompl::base::Planner
     {
     public:
@@ -241,10 +252,19 @@ namespace trav::planners
             return use_primitive_tables_;
         }
 
+        /// \brief Whether the heuristic's curve lengths come from the lazily filled table (see the class docs).
+        void setUseCurveLengthTable(bool use);
+        bool getUseCurveLengthTable() const
+        {
+            return use_curve_length_table_;
+        }
+
         /// \brief Nodes expanded by the last solve().
         std::size_t expandedNodeCount() const;
         /// \brief Cells the 2D heuristic settled during the last solve().
         std::size_t heuristicCellCount() const;
+        /// \brief Curve lengths the heuristic's table has solved since setup() built it (0 without it).
+        std::size_t curveLengthTableSolvedCount() const;
         /// \brief Values in use after setup(): cell [m], turning radius [m], step [m]; 0 before.
         double effectiveCellSize() const;
         double effectiveTurningRadius() const;
@@ -269,6 +289,7 @@ namespace trav::planners
         unsigned int obstacle_heuristic_downsample_ = 1;
         double analytic_expansion_ratio_ = 3.5;
         bool use_primitive_tables_ = true;
+        bool use_curve_length_table_ = true;
 
         std::unique_ptr<Impl> impl_;
     };
