@@ -473,6 +473,315 @@ namespace trav::planners
             offer(idx, cost, &tail_scratch);
         }
 
+        // ---- setup() ----
+
+        /// The fast paths: the objective's cost field and the motion validator's sampling (PlanarCostField.h),
+        /// and the curve-length table of the heuristic.
+        void configureFastPaths(bool use_primitive_tables, bool use_curve_length_table)
+        {
+            const auto *field_source =
+                use_primitive_tables ? dynamic_cast<const curves::PlanarCostFieldSource *>(opt.get()) : nullptr;
+            field_stale = false;
+            field_from_source = field_source != nullptr;
+            field = field_source != nullptr ? field_source->planarCostField() : curves::PlanarCostField{};
+            if (!field.empty() &&
+                field.state_cost.size() != static_cast<std::size_t>(field.size_x) * static_cast<std::size_t>(field.size_y))
+                field = curves::PlanarCostField{};
+            const auto *sampling = use_primitive_tables
+                                       ? dynamic_cast<const curves::PlanarMotionSampling *>(si->getMotionValidator().get())
+                                       : nullptr;
+            fast_check = sampling != nullptr && sampling->checkStep() > 0.0 && sampling->checkYawStep() > 0.0;
+            check_step = fast_check ? sampling->checkStep() : 0.0;
+            check_yaw_step = fast_check ? sampling->checkYawStep() : 0.0;
+
+            // The table serves the heuristic's curve term only on the field path (there it is min_state_cost x
+            // the curve length); any state of the bounds lies within their diagonal of the goal.
+            if (use_curve_length_table && !field.empty())
+                curve_table.configure(curve, cell, bins, std::hypot(xmax - xmin, ymax - ymin));
+            else
+                curve_table.reset();
+        }
+
+        /// The analytic connections' curves: SE2 -> the Dubins curve of the turning radius; Dubins -> the
+        /// space's; Reeds-Shepp -> the space's and, when `reversing_penalised`, the forward Dubins curve too.
+        void configureAnalyticCurves(bool reversing_penalised)
+        {
+            analytic_curves.clear();
+            dubins_space.reset();
+            if (curve.kind() != curves::CurveKind::Straight)
+                analytic_curves.push_back(std::make_unique<curves::PlanarCurveModel>(curve.space()));
+            if (curve.kind() == curves::CurveKind::Straight ||
+                (curve.kind() == curves::CurveKind::ReedsShepp && reversing_penalised))
+            {
+                dubins_space = std::make_shared<curves::RobustDubinsStateSpace>(radius);
+                analytic_curves.push_back(std::make_unique<curves::PlanarCurveModel>(dubins_space));
+            }
+        }
+
+        // ---- one solve() ----
+
+        /// What one solve() searches for, and the search's state beyond the nodes and the heap.
+        struct Search
+        {
+            const ob::Goal *goal = nullptr;
+            const ob::GoalRegion *goal_region = nullptr;
+            const ob::GoalState *plain_goal = nullptr;  // exactly an ob::GoalState: Euclidean pre-check (solve())
+            curves::Pose2D plain_goal_pose;
+            double non_straight = 1.0;
+            double reverse_pen = 1.0;
+            double change_pen = 0.0;
+            double analytic_spacing = 0.0;  // [m] analytic_expansion_ratio x cell
+            ob::State *scratch = nullptr;   // the child being generated
+            ob::State *probe = nullptr;     // intermediate poses of precomputed primitive checks
+            int approx_node = 0;            // closest to the goal so far
+            double approx_metric = kInf;
+            std::size_t since_analytic = std::numeric_limits<std::size_t>::max() / 2;
+            bool solved = false;  // a goal entry was popped
+        };
+
+        /// Takes the goal pose and starts the 2D heuristic's search at it.
+        void startHeuristics(bool use_obstacle_heuristic, const std::string &name)
+        {
+            goal_pose = goal_state != nullptr ? curves::PlanarCurveModel::pose(goal_state) : curves::Pose2D{};
+            goal_trig = {goal_pose.x, goal_pose.y, goal_pose.yaw, std::cos(goal_pose.yaw), std::sin(goal_pose.yaw)};
+            obstacle_active = false;
+            if (use_obstacle_heuristic && goal_state != nullptr && !obstacle.empty() && !obstacle.allZero())
+            {
+                const curves::Pose2D s0 = curves::PlanarCurveModel::pose(starts.front());
+                obstacle_active = obstacle.reset(goal_pose.x, goal_pose.y, s0.x, s0.y);
+                if (!obstacle_active)
+                    OMPL_DEBUG("%s: the goal lies outside the cost grid or in a blocked cell; no 2D heuristic",
+                               name.c_str());
+            }
+        }
+
+        /// One root per start state within the bounds, with its primitive tables. False when there is none.
+        bool seedRoots(const ob::PlannerTerminationCondition &ptc)
+        {
+            detail::PrimitiveTables::Config table_config;
+            table_config.kind = curve.kind();
+            table_config.space_radius = curve.turningRadius();
+            table_config.cost_step = field.empty() ? 0.0 : field.integration_step;
+            table_config.check_step = check_step;
+            table_config.check_yaw_step = check_yaw_step;
+            const bool use_tables = table_config.cost_step > 0.0 || table_config.check_step > 0.0;
+            for (const ob::State *start : starts)
+            {
+                const curves::Pose2D p = curves::PlanarCurveModel::pose(start);
+                if (!inBounds(p.x, p.y))
+                    continue;
+                const int root = static_cast<int>(tables.size());
+                tables.emplace_back();
+                prims.tabulate(p.yaw, tables.back());
+                prim_tables.emplace_back();
+                if (use_tables)
+                    prim_tables.back().build(prims, p.yaw, table_config);
+                root_yaw.push_back(p.yaw);
+                const double turns = std::floor(curves::wrapAngle(p.yaw) / bin_size + 0.5);
+                root_bin.push_back(((static_cast<int>(turns) % bins) + bins) % bins);
+                const std::int64_t cell_index = cellOf(p.x, p.y, headingBin(root, 0));
+                if (index.find(cell_index) >= 0)
+                    continue;
+                Node n;
+                n.x = p.x;
+                n.y = p.y;
+                n.state = take();
+                si->copyState(n.state, start);
+                n.root = root;
+                n.g = opt->identityCost().value();
+                n.h = heuristic(n.state, n.x, n.y, n.far, ptc);
+                n.key = keyOf(n.g, n.h);
+                const int idx = static_cast<int>(nodes.size());
+                nodes.push_back(n);
+                index.insert(cell_index, idx);
+                push({n.key, n.h, idx, n.far});
+            }
+            return !nodes.empty();
+        }
+
+        /// Pops and expands until a goal entry is popped, the heap runs dry or `ptc` says stop (checked every
+        /// 8 expansions).
+        void search(Search &s, const ob::PlannerTerminationCondition &ptc)
+        {
+            s.scratch = take();
+            s.probe = take();
+            std::size_t iteration = 0;
+            while (true)
+            {
+                if ((iteration++ & 7U) == 0 && ptc())
+                    break;
+                if (heap.empty())
+                    break;
+                const HeapEntry entry = pop();
+                if (entry.node < 0)
+                {
+                    s.solved = true;
+                    break;
+                }
+                Node &popped = nodes[static_cast<std::size_t>(entry.node)];
+                if (popped.closed || entry.key != popped.key)
+                    continue;
+                popped.closed = true;
+                ++expanded;
+                if (reachesGoal(s, entry.node))
+                    continue;
+                connectAnalytically(s, entry.node);
+                expand(s, entry.node, ptc);
+            }
+            heuristic_cells = obstacle_active ? obstacle.settledCount() : 0;
+        }
+
+        /// Checks node `idx` against the goal (offering it when it satisfies it) and tracks the closest node.
+        bool reachesGoal(Search &s, int idx)
+        {
+            const Node &n = nodes[static_cast<std::size_t>(idx)];
+            double distance = kInf;
+            bool satisfied = false;
+            bool check = true;
+            if (s.plain_goal != nullptr)
+            {
+                const double euclidean = std::hypot(n.x - s.plain_goal_pose.x, n.y - s.plain_goal_pose.y);
+                check = euclidean <= s.plain_goal->getThreshold() || euclidean < s.approx_metric;
+            }
+            if (check)
+                satisfied = s.goal->isSatisfied(n.state, &distance);
+            const double metric = s.goal_region != nullptr ? distance : n.h;
+            if (metric < s.approx_metric)
+            {
+                s.approx_metric = metric;
+                s.approx_node = idx;
+            }
+            if (satisfied)
+                offer(idx, n.g, nullptr);
+            return satisfied;
+        }
+
+        /// The analytic expansion, every max(1, floor(d / spacing)) expansions (d the node's distance to the
+        /// goal), where it can still beat the best connection.
+        void connectAnalytically(Search &s, int idx)
+        {
+            if (goal_state == nullptr)
+                return;
+            const Node &n = nodes[static_cast<std::size_t>(idx)];
+            const double d = std::hypot(goal_pose.x - n.x, goal_pose.y - n.y);
+            const auto interval = static_cast<std::size_t>(std::max(1.0, std::floor(d / s.analytic_spacing)));
+            if (++s.since_analytic < interval)
+                return;
+            s.since_analytic = 0;
+            const double bound = opt->combineCosts(ob::Cost(n.g), ob::Cost(n.h)).value();
+            if (!n.far && (!have_best || better(bound, best_cost)))
+                tryAnalytic(idx, s.non_straight, s.reverse_pen, s.change_pen);
+        }
+
+        /// Generates the children of node `idx` by every primitive and opens or improves their cells.
+        void expand(Search &s, int idx, const ob::PlannerTerminationCondition &ptc)
+        {
+            const Node parent = nodes[static_cast<std::size_t>(idx)];  // a copy: nodes may grow below
+            const std::size_t primitive_count = prims.size();
+            const std::vector<detail::MotionPrimitive> &primitives = prims.primitives();
+            const detail::PrimitiveDelta *deltas =
+                tables[static_cast<std::size_t>(parent.root)].data() + static_cast<std::size_t>(parent.k) * primitive_count;
+            const double yaw0 = root_yaw[static_cast<std::size_t>(parent.root)];
+            const detail::PrimitiveTables &fast = prim_tables[static_cast<std::size_t>(parent.root)];
+            const double parent_yaw = yaw0 + parent.k * bin_size;
+            for (std::size_t p = 0; p < primitive_count; ++p)
+            {
+                const detail::MotionPrimitive &m = primitives[p];
+                const double x = parent.x + deltas[p].dx;
+                const double y = parent.y + deltas[p].dy;
+                if (!inBounds(x, y))
+                    continue;
+                const int k = (((parent.k + m.bins) % bins) + bins) % bins;
+                const std::int64_t cell_index = cellOf(x, y, headingBin(parent.root, k));
+                const int existing = index.find(cell_index);
+                if (existing >= 0 && nodes[static_cast<std::size_t>(existing)].closed)
+                    continue;
+                curves::setPose(s.scratch, x, y, yaw0 + k * bin_size);
+                // Cheap rejections first: the end state, then the cost, then (only for an improvement) the
+                // motion, whose check (by the space information's motion validator) is the expensive one.
+                // (Deferring the motion check and heuristic until a child is popped was measured slower:
+                // most children are popped, and each then costs two heap operations.)
+                if (!si->isValid(s.scratch))
+                    continue;
+                double c = !field.empty() && fast.hasCost(p) ? fast.cost(field, parent.x, parent.y, parent.k, p)
+                                                             : opt->motionCost(parent.state, s.scratch).value();
+                if (m.turn)
+                    c *= s.non_straight;
+                if (m.reverse)
+                    c *= s.reverse_pen;
+                if (parent.moved && parent.reverse != m.reverse && s.change_pen > 0.0)
+                    c = opt->combineCosts(ob::Cost(c), ob::Cost(s.change_pen)).value();
+                const double g = opt->combineCosts(ob::Cost(parent.g), ob::Cost(c)).value();
+                if (existing >= 0 && !better(g, nodes[static_cast<std::size_t>(existing)].g))
+                    continue;
+                if (fast_check && fast.hasCheck(p))
+                {
+                    // The motion validator's own poses (PlanarMotionSampling); the last is the end, checked.
+                    std::size_t count = 0;
+                    const detail::PoseOffset *poses = fast.checkPoses(parent.k, p, count);
+                    bool valid = true;
+                    for (std::size_t i = 0; valid && i + 1 < count; ++i)
+                    {
+                        curves::setPose(s.probe, parent.x + poses[i].dx, parent.y + poses[i].dy,
+                                        parent_yaw + poses[i].dyaw);
+                        valid = si->isValid(s.probe);
+                    }
+                    if (!valid)
+                        continue;
+                }
+                else if (!si->checkMotion(parent.state, s.scratch))
+                    continue;
+                bool far = false;
+                const double h = heuristic(s.scratch, x, y, far, ptc);
+                int child_index = existing;
+                if (existing < 0)
+                {
+                    child_index = static_cast<int>(nodes.size());
+                    nodes.emplace_back();
+                    nodes.back().state = s.scratch;
+                    index.insert(cell_index, child_index);
+                    s.scratch = take();
+                }
+                else
+                    std::swap(nodes[static_cast<std::size_t>(existing)].state, s.scratch);
+                Node &child = nodes[static_cast<std::size_t>(child_index)];
+                child.x = x;
+                child.y = y;
+                child.g = g;
+                child.h = h;
+                child.key = keyOf(g, h);
+                child.edge = c;
+                child.parent = idx;
+                child.k = k;
+                child.root = parent.root;
+                child.reverse = m.reverse;
+                child.moved = true;
+                child.far = far;
+                push({child.key, h, child_index, far});
+            }
+        }
+
+        /// Adds the best connection (exact) or the closest node (approximate) to `pdef`.
+        ob::PlannerStatus publish(const Search &s, ob::ProblemDefinition &pdef, const std::string &name)
+        {
+            if (have_best)
+            {
+                pdef.addSolutionPath(buildPath(best_node, best_tail), false, 0.0, name);
+                OMPL_INFORM("%s: %s solution of cost %g after %zu expansions (%zu heuristic cells; curve-length "
+                            "table: %zu solved of %zu asked since setup)",
+                            name.c_str(), s.solved ? "accepted" : "best (search stopped)", best_cost, expanded,
+                            heuristic_cells, curve_table.solvedCount(), curve_table.askedCount());
+                return ob::PlannerStatus::EXACT_SOLUTION;
+            }
+            double difference = s.approx_metric;
+            if (!std::isfinite(difference))
+                s.goal->isSatisfied(nodes[static_cast<std::size_t>(s.approx_node)].state, &difference);
+            pdef.addSolutionPath(buildPath(s.approx_node, {}), true, difference, name);
+            OMPL_INFORM("%s: approximate solution (goal distance %g) after %zu expansions", name.c_str(), difference,
+                        expanded);
+            return ob::PlannerStatus::APPROXIMATE_SOLUTION;
+        }
+
         std::shared_ptr<og::PathGeometric> buildPath(int node, const std::vector<curves::Pose2D> &tail)
         {
             std::vector<int> chain;
@@ -877,41 +1186,8 @@ namespace trav::planners
         else
             im.obstacle.setGrid({});
 
-        // Fast paths: the objective's cost field and the motion validator's sampling (PlanarCostField.h).
-        const auto *field_source = dynamic_cast<const curves::PlanarCostFieldSource *>(im.opt.get());
-        im.field_stale = false;
-        if (!use_primitive_tables_)
-            field_source = nullptr;
-        im.field_from_source = field_source != nullptr;
-        im.field = field_source != nullptr ? field_source->planarCostField() : curves::PlanarCostField{};
-        if (!im.field.empty() && im.field.state_cost.size() != static_cast<std::size_t>(im.field.size_x) *
-                                                                    static_cast<std::size_t>(im.field.size_y))
-            im.field = curves::PlanarCostField{};
-        const auto *sampling = use_primitive_tables_
-                                   ? dynamic_cast<const curves::PlanarMotionSampling *>(si_->getMotionValidator().get())
-                                   : nullptr;
-        im.fast_check = sampling != nullptr && sampling->checkStep() > 0.0 && sampling->checkYawStep() > 0.0;
-        im.check_step = im.fast_check ? sampling->checkStep() : 0.0;
-        im.check_yaw_step = im.fast_check ? sampling->checkYawStep() : 0.0;
-
-        // The table serves the heuristic's curve term only on the field path (there it is min_state_cost x
-        // the curve length); any state of the bounds lies within their diagonal of the goal.
-        if (use_curve_length_table_ && !im.field.empty())
-            im.curve_table.configure(im.curve, im.cell, im.bins, std::hypot(im.xmax - im.xmin, im.ymax - im.ymin));
-        else
-            im.curve_table.reset();
-
-        im.analytic_curves.clear();
-        im.dubins_space.reset();
-        if (im.curve.kind() != curves::CurveKind::Straight)
-            im.analytic_curves.push_back(std::make_unique<curves::PlanarCurveModel>(si_->getStateSpace()));
-        if (im.curve.kind() == curves::CurveKind::Straight ||
-            (im.curve.kind() == curves::CurveKind::ReedsShepp &&
-             (reverse_penalty_ > 1.0 || direction_change_penalty_ > 0.0)))
-        {
-            im.dubins_space = std::make_shared<curves::RobustDubinsStateSpace>(im.radius);
-            im.analytic_curves.push_back(std::make_unique<curves::PlanarCurveModel>(im.dubins_space));
-        }
+        im.configureFastPaths(use_primitive_tables_, use_curve_length_table_);
+        im.configureAnalyticCurves(reverse_penalty_ > 1.0 || direction_change_penalty_ > 0.0);
         im.configured = true;
     }
 
@@ -975,7 +1251,9 @@ namespace trav::planners
             }
             im.goal_state = si_->cloneState(g);
         }
-        const auto *goal_region = dynamic_cast<const ob::GoalRegion *>(goal);
+        Impl::Search search;
+        search.goal = goal;
+        search.goal_region = dynamic_cast<const ob::GoalRegion *>(goal);
         // An ob::GoalState (exactly that class) is satisfied within its threshold of the space's distance,
         // which for SE2 / Dubins / Reeds-Shepp spaces is never below the Euclidean distance: where the
         // Euclidean distance exceeds the threshold and the best approximate distance so far, solving the
@@ -985,254 +1263,30 @@ namespace trav::planners
         const bool distance_above_euclidean =
             im.curve.kind() != curves::CurveKind::Straight ||
             si_->getStateSpace()->as<ob::CompoundStateSpace>()->getSubspaceWeight(0) >= 1.0;
-        const ob::GoalState *plain_goal = distance_above_euclidean && goal != nullptr &&
-                                                  typeid(*goal) == typeid(ob::GoalState)
-                                              ? static_cast<const ob::GoalState *>(goal)
-                                              : nullptr;
-        curves::Pose2D plain_goal_pose;
-        if (plain_goal != nullptr)
-            plain_goal_pose = curves::PlanarCurveModel::pose(plain_goal->getState());
+        if (distance_above_euclidean && goal != nullptr && typeid(*goal) == typeid(ob::GoalState))
+        {
+            search.plain_goal = static_cast<const ob::GoalState *>(goal);
+            search.plain_goal_pose = curves::PlanarCurveModel::pose(search.plain_goal->getState());
+        }
+        search.non_straight = non_straight_penalty_;
+        search.reverse_pen = reverse_penalty_;
+        search.change_pen = direction_change_penalty_;
+        search.analytic_spacing = analytic_expansion_ratio_ * im.cell;
 
         im.resetSearch();
         im.weight = heuristic_weight_;
         im.acceptance = acceptance_factor_;
-        const double non_straight = non_straight_penalty_;
-        const double reverse_pen = reverse_penalty_;
-        const double change_pen = direction_change_penalty_;
-        const bool analytic = im.goal_state != nullptr;
-        curves::Pose2D goal_pose;
-        if (analytic)
-            goal_pose = curves::PlanarCurveModel::pose(im.goal_state);
-        im.goal_pose = goal_pose;
-        im.goal_trig = {goal_pose.x, goal_pose.y, goal_pose.yaw, std::cos(goal_pose.yaw), std::sin(goal_pose.yaw)};
-        detail::PrimitiveTables::Config table_config;
-        table_config.kind = im.curve.kind();
-        table_config.space_radius = im.curve.turningRadius();
-        table_config.cost_step = im.field.empty() ? 0.0 : im.field.integration_step;
-        table_config.check_step = im.check_step;
-        table_config.check_yaw_step = im.check_yaw_step;
-        const bool use_tables = table_config.cost_step > 0.0 || table_config.check_step > 0.0;
-
-        im.obstacle_active = false;
-        if (use_obstacle_heuristic_ && im.goal_state != nullptr && !im.obstacle.empty() && !im.obstacle.allZero())
-        {
-            const curves::Pose2D s0 = curves::PlanarCurveModel::pose(im.starts.front());
-            im.obstacle_active = im.obstacle.reset(goal_pose.x, goal_pose.y, s0.x, s0.y);
-            if (!im.obstacle_active)
-                OMPL_DEBUG("%s: the goal lies outside the cost grid or in a blocked cell; no 2D heuristic",
-                           getName().c_str());
-        }
-
+        im.startHeuristics(use_obstacle_heuristic_, getName());
         OMPL_INFORM("%s: planning on %lld x %lld x %d cells of %g m, turning radius %g m, step %g m",
                     getName().c_str(), static_cast<long long>(im.nx), static_cast<long long>(im.ny), im.bins, im.cell,
                     im.radius, im.step);
-
-        // Roots.
-        const std::size_t primitive_count = im.prims.size();
-        const std::vector<detail::MotionPrimitive> &prims = im.prims.primitives();
-        for (const ob::State *start : im.starts)
-        {
-            const curves::Pose2D p = curves::PlanarCurveModel::pose(start);
-            if (!im.inBounds(p.x, p.y))
-                continue;
-            const int root = static_cast<int>(im.tables.size());
-            im.tables.emplace_back();
-            im.prims.tabulate(p.yaw, im.tables.back());
-            im.prim_tables.emplace_back();
-            if (use_tables)
-                im.prim_tables.back().build(im.prims, p.yaw, table_config);
-            im.root_yaw.push_back(p.yaw);
-            const double turns = std::floor(curves::wrapAngle(p.yaw) / im.bin_size + 0.5);
-            im.root_bin.push_back(((static_cast<int>(turns) % im.bins) + im.bins) % im.bins);
-            const std::int64_t cell = im.cellOf(p.x, p.y, im.headingBin(root, 0));
-            if (im.index.find(cell) >= 0)
-                continue;
-            Node n;
-            n.x = p.x;
-            n.y = p.y;
-            n.state = im.take();
-            si_->copyState(n.state, start);
-            n.root = root;
-            n.g = im.opt->identityCost().value();
-            n.h = im.heuristic(n.state, n.x, n.y, n.far, ptc);
-            n.key = im.keyOf(n.g, n.h);
-            const int idx = static_cast<int>(im.nodes.size());
-            im.nodes.push_back(n);
-            im.index.insert(cell, idx);
-            im.push({n.key, n.h, idx, n.far});
-        }
-        if (im.nodes.empty())
+        if (!im.seedRoots(ptc))
         {
             OMPL_ERROR("%s: no start state lies within the space's bounds", getName().c_str());
             return ob::PlannerStatus::INVALID_START;
         }
-
-        ob::State *scratch = im.take();
-        ob::State *probe = im.take();  // intermediate poses of precomputed primitive checks
-        int approx_node = 0;
-        double approx_metric = kInf;
-        std::size_t since_analytic = std::numeric_limits<std::size_t>::max() / 2;
-        const double analytic_spacing = analytic_expansion_ratio_ * im.cell;
-        bool solved = false;
-        std::size_t iteration = 0;
-
-        while (true)
-        {
-            if ((iteration++ & 7U) == 0 && ptc())
-                break;
-            if (im.heap.empty())
-                break;
-            const HeapEntry entry = im.pop();
-            if (entry.node < 0)
-            {
-                solved = true;
-                break;
-            }
-            const auto node_index = static_cast<std::size_t>(entry.node);
-            if (im.nodes[node_index].closed || entry.key != im.nodes[node_index].key)
-                continue;
-            im.nodes[node_index].closed = true;
-            const Node parent = im.nodes[node_index];
-            ++im.expanded;
-
-            double distance = kInf;
-            bool satisfied = false;
-            bool continue_goal_check = true;
-            if (plain_goal != nullptr)
-            {
-                const double euclidean = std::hypot(parent.x - plain_goal_pose.x, parent.y - plain_goal_pose.y);
-                if (euclidean > plain_goal->getThreshold() && euclidean >= approx_metric)
-                    continue_goal_check = false;
-            }
-            if (continue_goal_check)
-                satisfied = goal->isSatisfied(parent.state, &distance);
-            const double metric = goal_region != nullptr ? distance : parent.h;
-            if (metric < approx_metric)
-            {
-                approx_metric = metric;
-                approx_node = entry.node;
-            }
-            if (satisfied)
-            {
-                im.offer(entry.node, parent.g, nullptr);
-                continue;
-            }
-
-            if (analytic)
-            {
-                const double d = std::hypot(goal_pose.x - parent.x, goal_pose.y - parent.y);
-                const auto interval = static_cast<std::size_t>(std::max(1.0, std::floor(d / analytic_spacing)));
-                if (++since_analytic >= interval)
-                {
-                    since_analytic = 0;
-                    const double bound = im.opt->combineCosts(ob::Cost(parent.g), ob::Cost(parent.h)).value();
-                    if (!parent.far && (!im.have_best || im.better(bound, im.best_cost)))
-                        im.tryAnalytic(entry.node, non_straight, reverse_pen, change_pen);
-                }
-            }
-
-            const detail::PrimitiveDelta *deltas = im.tables[static_cast<std::size_t>(parent.root)].data() +
-                                                   static_cast<std::size_t>(parent.k) * primitive_count;
-            const double root_yaw = im.root_yaw[static_cast<std::size_t>(parent.root)];
-            const detail::PrimitiveTables &fast = im.prim_tables[static_cast<std::size_t>(parent.root)];
-            const double parent_yaw = root_yaw + parent.k * im.bin_size;
-            for (std::size_t p = 0; p < primitive_count; ++p)
-            {
-                const detail::MotionPrimitive &m = prims[p];
-                const double x = parent.x + deltas[p].dx;
-                const double y = parent.y + deltas[p].dy;
-                if (!im.inBounds(x, y))
-                    continue;
-                int k = parent.k + m.bins;
-                k = ((k % im.bins) + im.bins) % im.bins;
-                const std::int64_t cell = im.cellOf(x, y, im.headingBin(parent.root, k));
-                const int existing = im.index.find(cell);
-                if (existing >= 0 && im.nodes[static_cast<std::size_t>(existing)].closed)
-                    continue;
-                curves::setPose(scratch, x, y, root_yaw + k * im.bin_size);
-                // Cheap rejections first: the end state, then the cost, then (only for an improvement) the
-                // motion, whose check (by the space information's motion validator) is the expensive one.
-                // (Deferring the motion check and heuristic until a child is popped was measured slower:
-                // most children are popped, and each then costs two heap operations.)
-                if (!si_->isValid(scratch))
-                    continue;
-                double c = !im.field.empty() && fast.hasCost(p)
-                               ? fast.cost(im.field, parent.x, parent.y, parent.k, p)
-                               : im.opt->motionCost(parent.state, scratch).value();
-                if (m.turn)
-                    c *= non_straight;
-                if (m.reverse)
-                    c *= reverse_pen;
-                if (parent.moved && parent.reverse != m.reverse && change_pen > 0.0)
-                    c = im.opt->combineCosts(ob::Cost(c), ob::Cost(change_pen)).value();
-                const double g = im.opt->combineCosts(ob::Cost(parent.g), ob::Cost(c)).value();
-                if (existing >= 0 && !im.better(g, im.nodes[static_cast<std::size_t>(existing)].g))
-                    continue;
-                if (im.fast_check && fast.hasCheck(p))
-                {
-                    // The motion validator's own poses (PlanarMotionSampling); the last is the end, checked.
-                    std::size_t count = 0;
-                    const detail::PoseOffset *poses = fast.checkPoses(parent.k, p, count);
-                    bool valid = true;
-                    for (std::size_t i = 0; valid && i + 1 < count; ++i)
-                    {
-                        curves::setPose(probe, parent.x + poses[i].dx, parent.y + poses[i].dy, parent_yaw + poses[i].dyaw);
-                        valid = si_->isValid(probe);
-                    }
-                    if (!valid)
-                        continue;
-                }
-                else if (!si_->checkMotion(parent.state, scratch))
-                    continue;
-                bool far = false;
-                const double h = im.heuristic(scratch, x, y, far, ptc);
-                int child_index = existing;
-                if (existing < 0)
-                {
-                    child_index = static_cast<int>(im.nodes.size());
-                    im.nodes.emplace_back();
-                    im.nodes.back().state = scratch;
-                    im.index.insert(cell, child_index);
-                    scratch = im.take();
-                }
-                else
-                    std::swap(im.nodes[static_cast<std::size_t>(existing)].state, scratch);
-                Node &child = im.nodes[static_cast<std::size_t>(child_index)];
-                child.x = x;
-                child.y = y;
-                child.g = g;
-                child.h = h;
-                child.key = im.keyOf(g, h);
-                child.edge = c;
-                child.parent = entry.node;
-                child.k = k;
-                child.root = parent.root;
-                child.reverse = m.reverse;
-                child.moved = true;
-                child.far = far;
-                im.push({child.key, h, child_index, far});
-            }
-        }
-        im.heuristic_cells = im.obstacle_active ? im.obstacle.settledCount() : 0;
-
-        if (im.have_best)
-        {
-            auto path = im.buildPath(im.best_node, im.best_tail);
-            pdef_->addSolutionPath(path, false, 0.0, getName());
-            OMPL_INFORM("%s: %s solution of cost %g after %zu expansions (%zu heuristic cells; curve-length table: "
-                        "%zu solved of %zu asked since setup)",
-                        getName().c_str(), solved ? "accepted" : "best (search stopped)", im.best_cost, im.expanded,
-                        im.heuristic_cells, im.curve_table.solvedCount(), im.curve_table.askedCount());
-            return ob::PlannerStatus::EXACT_SOLUTION;
-        }
-        auto path = im.buildPath(approx_node, {});
-        double difference = approx_metric;
-        if (!std::isfinite(difference))
-            goal->isSatisfied(im.nodes[static_cast<std::size_t>(approx_node)].state, &difference);
-        pdef_->addSolutionPath(path, true, difference, getName());
-        OMPL_INFORM("%s: approximate solution (goal distance %g) after %zu expansions", getName().c_str(), difference,
-                    im.expanded);
-        return ob::PlannerStatus::APPROXIMATE_SOLUTION;
+        im.search(search, ptc);
+        return im.publish(search, *pdef_, getName());
     }
 
     void HybridAStar::getPlannerData(ob::PlannerData &data) const
