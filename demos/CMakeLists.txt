@@ -33,7 +33,7 @@ endif()
 if(TARGET trav_online)
   # trav train, trav run: the network (TRAV_BUILD_LEARNING, LibTorch) and the live cost layer.
   target_sources(trav_app PRIVATE app/LiveRun.cpp app/ClosedLoopDrive.cpp app/OfflinePrediction.cpp
-    app/Reproduction.cpp app/LocalRanks.cpp)
+    app/Reproduction.cpp app/LocalRanks.cpp app/VehiclePlanning.cpp)
   target_link_libraries(trav_app PUBLIC trav_online trav_learning trav_eval)
   target_compile_definitions(trav_app PUBLIC TRAV_HAVE_LEARNING)
   # trav reproduce's full run trains with configs/cpu.yaml, built in (app/ResultsConfig.h.in): one file holds

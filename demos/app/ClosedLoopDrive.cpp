@@ -362,16 +362,14 @@ namespace trav::app
             return "frames_per_second: must lie in (0, 20], got " + std::to_string(frames_per_second);
         if (!std::isfinite(horizon) || horizon <= min_horizon)
             return "horizon: must be > min_horizon, got " + std::to_string(horizon);
-        if (!std::isfinite(safety_margin) || safety_margin < 0.0 || safety_margin > 5.0)
-            return "safety_margin: must lie in [0, 5] m, got " + std::to_string(safety_margin);
+        if (std::string problem = vehicle_planning.validate(); !problem.empty())
+            return problem;
         if (max_failed_frames < 1)
             return "max_failed_frames: must be >= 1, got " + std::to_string(max_failed_frames);
         if (max_interventions < 0)
             return "max_interventions: must be >= 0, got " + std::to_string(max_interventions);
         if (!std::isfinite(intervention_skip) || intervention_skip < 0.0)
             return "intervention_skip: must be >= 0, got " + std::to_string(intervention_skip);
-        if (!std::isfinite(turning_radius_margin) || turning_radius_margin < 1.0)
-            return "turning_radius_margin: must be >= 1, got " + std::to_string(turning_radius_margin);
         if (!std::isfinite(integration_step) || integration_step <= 0.0 || integration_step > 0.05)
             return "integration_step: must lie in (0, 0.05] s, got " + std::to_string(integration_step);
         if (std::string problem = threadsProblem(threads); !problem.empty())
@@ -459,10 +457,8 @@ namespace trav::app
                                               [&layer](std::shared_ptr<const TraversabilityMap> map, double stamp) {
                                                   layer.publish(std::move(map), stamp);
                                               });
-        plugin::PlanningOptions planning = options.planning;
-        const double margin = options.safety_margin;
-        planning.footprint = {geometry.length + 2.0 * margin, geometry.width + 2.0 * margin, geometry.rearOverhang() + margin};
-        planning.turning_radius = options.turning_radius_margin * simulation.vehicle.minTurningRadius();
+        const plugin::PlanningOptions planning =
+            options.vehicle_planning.applyTo(options.planning, geometry, simulation.vehicle.minTurningRadius());
         throwIfInvalid(planning, "trav drive: planning");
 
         createDirectories(options.out);

@@ -132,13 +132,9 @@ namespace trav::app
         int max_interventions = 5;       ///< the run stops after this many, >= 0
         double cruise_speed = 5.0;       ///< follower speed limit [m/s], in (0, vehicle.max_speed]
         double braking = 2.0;            ///< follower deceleration limit [m/s^2], > 0
-        /// \brief Planning turning radius = this x the vehicle's minimum (wheelbase / tan max_steering), >= 1:
-        /// the margin lets pure pursuit follow plans with a rate-limited steering.
-        double turning_radius_margin = 1.25;
-        /// \brief The planning footprint is the vehicle's body grown by this on every side [m], >= 0: pure pursuit
-        /// cuts the inside of curves by a few decimetres, so a plan that only just clears an obstacle is not driven
-        /// clear of it.
-        double safety_margin = 0.3;
+        /// \brief The planning footprint and turning radius from the vehicle's (its minimum: wheelbase / tan
+        /// max_steering).
+        VehiclePlanning vehicle_planning;
         double integration_step = 0.001;  ///< follower and kinematics step [s], in (0, 0.05]
         double collision_spacing = 0.1;   ///< footprint grid [m] and the travel between two checks, > 0
         std::string device = "cpu";
@@ -156,7 +152,7 @@ namespace trav::app
         online::CostLayerOptions layer;
         /// \brief Forward-only (Dubins) Hybrid-A*, unobserved cells allowed at a cost, cost weight 12 (low-T ground
         /// is avoided at the price of longer paths). The footprint and the
-        /// turning radius are replaced by the vehicle's (see safety_margin, turning_radius_margin).
+        /// turning radius are replaced by the vehicle's (vehicle_planning).
         plugin::PlanningOptions planning = defaultClosedLoopPlanning();
 
         static plugin::PlanningOptions defaultClosedLoopPlanning();

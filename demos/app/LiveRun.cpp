@@ -157,6 +157,8 @@ namespace trav::app
             return "goal: must be finite";
         if (std::string problem = layer.validate(); !problem.empty())
             return "layer." + problem;
+        if (std::string problem = vehicle_planning.validate(); !problem.empty())
+            return problem;
         return planning.validate();
     }
 
@@ -188,6 +190,10 @@ namespace trav::app
         throwIfInvalid(options, "trav run");
         const drive::Drive drive = drive::Drive::open(options.drive);
         drive.requireFrameFiles();  // a broken frame fails the run before any work
+        const drive::VehicleGeometry &vehicle = drive.spec().vehicle;
+        const plugin::PlanningOptions planning =
+            options.vehicle_planning.applyTo(options.planning, vehicle, vehicle.min_turning_radius);
+        throwIfInvalid(planning, "trav run: planning for " + options.drive + "'s vehicle");
         if (options.threads > 0)
             at::set_num_threads(options.threads);
         learning::InferenceOptions inference;
@@ -257,11 +263,11 @@ namespace trav::app
                                 std::atan2(options.goal->y() - start.y, options.goal->x() - start.x)};
                 request.planner = "hybrid_astar";
                 request.seed.reset();  // Hybrid-A* is deterministic; OMPL would refuse a reseed every frame
-                request.options = options.planning;
+                request.options = planning;
                 request.time_limit = options.plan_time;
                 try
                 {
-                    PlanningJob job(layer.latest()->map, options.planning);
+                    PlanningJob job(layer.latest()->map, planning);
                     const PlanResult plan = job.solve(request);
                     summary.plans_solved += plan.solved ? 1 : 0;
                     path = plan.densified;
@@ -374,7 +380,13 @@ namespace trav::app
                          {"rss_mib_peak", finite(summary.rss_mib_peak)},
                          {"growth_after_warm_up", finite(summary.rss_mib_peak / summary.rss_mib_after_warm_up - 1.0)}};
         if (options.goal)
-            run["plans"] = {{"tried", summary.plans_tried}, {"solved", summary.plans_solved}};
+            run["plans"] = {{"tried", summary.plans_tried},
+                            {"solved", summary.plans_solved},
+                            {"footprint",
+                             {{"length", planning.footprint.length},
+                              {"width", planning.footprint.width},
+                              {"rear_overhang", planning.footprint.rear_overhang}}},
+                            {"turning_radius", planning.turning_radius}};
         run["notes"] = notes;
         io::writeTextFileAtomically((out / "run.json").string(), run.dump(2) + "\n");
         return summary;

@@ -4,6 +4,8 @@
 /// vehicle would deliver it, with the prediction files of trav-drive/1, per-stage timings, and optional
 /// replanning with Hybrid-A* on every published map.
 
+#include "VehiclePlanning.h"
+
 #include "trav/curves/PlanarCurve.h"
 #include "trav/online/PrototypeBank.h"
 #include "trav/online/TraversabilityCostLayer.h"
@@ -43,7 +45,11 @@ namespace trav::app
         online::CostLayerOptions layer;
         /// \brief Replan to this odom-frame goal [m] every frame (heading: from the vehicle towards it).
         std::optional<Eigen::Vector2d> goal;
+        /// \brief The space, costs and unknown policy of the replans; the footprint and turning radius are the
+        /// drive's vehicle's (vehicle_planning: its body grown by the margin, its `min_turning_radius` when
+        /// drive.yaml gives one, else this turning radius).
         plugin::PlanningOptions planning = defaultLivePlanning();
+        VehiclePlanning vehicle_planning;
         double plan_time = 0.5;          ///< Hybrid-A* time limit per frame [s]
         std::size_t preview_frames = 4;  ///< rows of preview.png, >= 1
         /// \brief Live planning: unobserved cells (the LiDAR's blind zone under the vehicle) are allowed at a cost.

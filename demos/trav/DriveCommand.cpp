@@ -4,6 +4,7 @@
 #include "../app/FlagNames.h"
 #include "../app/ClosedLoopDrive.h"
 #include "Commands.h"
+#include "VehiclePlanningCli.h"
 
 #include "trav/io/StagedFolder.h"
 
@@ -112,8 +113,7 @@ namespace trav::app
         addFieldOption(*command, cli->flags, "--horizon", "horizon", o.horizon, "sub-goals at most this far ahead along the global path [m]")
             ->capture_default_str();
         addFieldOption(*command, cli->flags, "--speed", "cruise_speed", o.cruise_speed, "cruise speed limit [m/s]")->capture_default_str();
-        addFieldOption(*command, cli->flags, "--safety-margin", "safety_margin", o.safety_margin, "planning footprint = the body grown by this per side [m]")
-            ->capture_default_str();
+        addVehiclePlanningOptions(*command, cli->flags, o.vehicle_planning);
         addFieldOption(*command, cli->flags, "--lethal-probability", "lethal_probability", o.planning.lethal_probability,
                             "observed cells with traversability below this are obstacles for the planner")
             ->capture_default_str();

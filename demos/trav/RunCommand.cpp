@@ -4,6 +4,7 @@
 #include "../app/FlagNames.h"
 #include "../app/LiveRun.h"
 #include "Commands.h"
+#include "VehiclePlanningCli.h"
 
 #include "trav/core/Error.h"
 #include "trav/io/StagedFolder.h"
@@ -104,6 +105,7 @@ namespace trav::app
         command->add_flag("!--sequential-obstacles", cli->options.layer.concurrent_obstacles,
                           "run the obstacle detector after the network on one thread (default: beside it)");
         command->add_option("--plan", cli->plan, "replan with Hybrid-A* to this odom goal x,y [m] every frame");
+        addVehiclePlanningOptions(*command, cli->flags, cli->options.vehicle_planning);
         addFieldOption(*command, cli->flags, "--plan-time", "plan_time", cli->options.plan_time, "Hybrid-A* time limit per frame [s]")
             ->capture_default_str();
         command->add_option("--method", cli->options.method, "method name in run.json (default trav-<prototypes>)");

@@ -2,6 +2,9 @@
 // message naming what is wrong, and no output files.
 #include "CliRunner.h"
 #include "trav/core/TraversabilityMap.h"
+#if defined(TRAV_HAVE_PERCEPTION) && defined(TRAV_HAVE_LEARNING)
+#include "trav/drive/Drive.h"
+#endif
 #include "trav/io/RecordedMapIO.h"
 
 #include <nlohmann/json.hpp>
@@ -342,6 +345,15 @@ namespace trav
         EXPECT_GT(run.at("coverage").at("mean").get<double>(), 0.0);
         EXPECT_LE(run.at("coverage").at("mean").get<double>(), 1.0);
         EXPECT_EQ(run.at("similarity_mapping").at("kind"), "linear");  // the default
+        // The replans are for the drive's vehicle (its body + the 0.3 m safety margin per side, 1.25 x its
+        // smallest turning radius), not for the default car.
+        const drive::VehicleGeometry vehicle = drive::Drive::open(path("drive")).spec().vehicle;
+        ASSERT_TRUE(vehicle.min_turning_radius.has_value());
+        const nlohmann::json &plans = run.at("plans");
+        EXPECT_NEAR(plans.at("footprint").at("length").get<double>(), vehicle.length + 0.6, 1e-9);
+        EXPECT_NEAR(plans.at("footprint").at("width").get<double>(), vehicle.width + 0.6, 1e-9);
+        EXPECT_NEAR(plans.at("footprint").at("rear_overhang").get<double>(), vehicle.rearOverhang() + 0.3, 1e-9);
+        EXPECT_NEAR(plans.at("turning_radius").get<double>(), 1.25 * *vehicle.min_turning_radius, 1e-9);
         outcome = runCommand("run --drive " + path("drive") + " --model " + path("model") + " --out " +
                              path("bad_mapping") + " --similarity-mapping " + path("missing.json"));
         EXPECT_EQ(outcome.exit_code, 2) << outcome.output;
