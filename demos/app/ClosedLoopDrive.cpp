@@ -561,7 +561,6 @@ namespace trav::app
                         request.goal = *sub_goal;
                         request.planner = "hybrid_astar";
                         request.seed.reset();  // Hybrid-A* is deterministic; OMPL would refuse a reseed every frame
-                        request.options = planning;
                         request.time_limit = options.plan_time;
                         const PlanResult plan = job.solve(request);
                         if (plan.solved && plan.exact && plan.densified.size() >= 2)

@@ -263,7 +263,6 @@ namespace trav::app
                                 std::atan2(options.goal->y() - start.y, options.goal->x() - start.x)};
                 request.planner = "hybrid_astar";
                 request.seed.reset();  // Hybrid-A* is deterministic; OMPL would refuse a reseed every frame
-                request.options = planning;
                 request.time_limit = options.plan_time;
                 try
                 {

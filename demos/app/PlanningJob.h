@@ -26,8 +26,7 @@ namespace trav::app
         std::string map_path;
         curves::Pose2D start;
         curves::Pose2D goal;
-        std::string planner = "hybrid_astar";
-        plugin::PlanningOptions options;
+        std::string planner = "hybrid_astar";  ///< the space, footprint and costs are the job's (PlanningJob::options())
         double time_limit = 1.0;       ///< [s]
         double goal_tolerance = 0.05;  ///< goal region threshold, in the space's distance [m (+ rad)]
         /// \brief OMPL's random seed, for sampling planners. OMPL seeds once per process (a later setSeed only
@@ -75,6 +74,11 @@ namespace trav::app
         const plugin::TraversabilityPlanning &planning() const
         {
             return planning_;
+        }
+        /// \brief The options every query of this job plans with.
+        const plugin::PlanningOptions &options() const
+        {
+            return planning_.context->options();
         }
         const TraversabilityMap &map() const
         {

@@ -53,6 +53,7 @@ namespace trav::app
                                    const PlanningJob &job)
         {
             const auto pose = [](const curves::Pose2D &p) { return nlohmann::json::array({p.x, p.y, p.yaw}); };
+            const plugin::PlanningOptions &options = job.options();
             return {{"planner", result.planner},
                     {"solved", result.solved},
                     {"exact", result.exact},
@@ -62,13 +63,13 @@ namespace trav::app
                     {"map", cli.map},
                     {"start", pose(request.start)},
                     {"goal", pose(request.goal)},
-                    {"space", plugin::toString(request.options.space)},
-                    {"turning_radius_m", request.options.turning_radius},
+                    {"space", plugin::toString(options.space)},
+                    {"turning_radius_m", options.turning_radius},
                     {"footprint_m",
-                     {request.options.footprint.length, request.options.footprint.width, request.options.footprint.rear_overhang}},
-                    {"cost_model", plugin::toString(request.options.cost.model)},
-                    {"cost_weight", request.options.cost.weight},
-                    {"unknown", plugin::toString(request.options.unknown_policy)},
+                     {options.footprint.length, options.footprint.width, options.footprint.rear_overhang}},
+                    {"cost_model", plugin::toString(options.cost.model)},
+                    {"cost_weight", options.cost.weight},
+                    {"unknown", plugin::toString(options.unknown_policy)},
                     {"time_limit_s", request.time_limit},
                     {"states", result.states.size()},
                     {"densified_states", result.densified.size()},
@@ -82,7 +83,7 @@ namespace trav::app
             const cv::Scalar path_colour(255, 80, 0);
             if (result.solved)
             {
-                canvas.drawFootprints(result.densified, request.options.footprint, 3.0, cv::Scalar(255, 255, 255));
+                canvas.drawFootprints(result.densified, job.options().footprint, 3.0, cv::Scalar(255, 255, 255));
                 canvas.drawPath(result.densified, path_colour, 2);
             }
             canvas.drawPose(request.start, cv::Scalar(255, 0, 255), "start");
@@ -108,7 +109,6 @@ namespace trav::app
             request.start = parsePose(cli.start, "--start");
             request.goal = parsePose(cli.goal, "--goal");
             request.planner = cli.planner;
-            request.options = cli.planning.resolve();
             request.time_limit = cli.time;
             request.goal_tolerance = cli.goal_tolerance;
             request.seed = cli.seed;
@@ -119,7 +119,7 @@ namespace trav::app
                 throw InputError("--goal-tolerance: must be finite and >= 0, got " + std::to_string(cli.goal_tolerance));
             requireKnownPlanner(cli.planner);
 
-            PlanningJob job(cli.map, request.options);
+            PlanningJob job(cli.map, cli.planning.resolve());
             job.requireValidEndpoint(request.start, "start");
             job.requireValidEndpoint(request.goal, "goal");
             createDirectories(cli.out);
