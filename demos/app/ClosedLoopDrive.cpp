@@ -387,6 +387,8 @@ namespace trav::app
             return "planning.space: must be dubins (the follower drives forward only)";
         if (std::string problem = layer.validate(); !problem.empty())
             return "layer." + problem;
+        if (std::string problem = prototypes.validate(); !problem.empty())
+            return "prototypes." + problem;
         return planning.validate();
     }
 
@@ -447,11 +449,11 @@ namespace trav::app
         const online::CostLayerOptions layer_options = layerOptionsFor(options.layer, model, options.model, options.similarity_mapping,
                                                                        options.calibration);
         std::string bank_path = options.bank;
-        if (bank_path.empty() && options.warm_start && options.mode == online::PrototypeMode::Adaptive &&
+        if (bank_path.empty() && options.warm_start && options.prototypes.mode == online::PrototypeMode::Adaptive &&
             fs::exists(fs::path(options.model) / "prototypes.json"))
             bank_path = (fs::path(options.model) / "prototypes.json").string();
-        online::PrototypeBank bank = initialPrototypeBank(options.model, bank_path, options.mode,
-                                                          options.layer.prototypes, model.config().feature_dim);
+        online::PrototypeBank bank = initialPrototypeBank(options.model, bank_path, options.prototypes,
+                                                          model.config().feature_dim);
         plugin::CostLayer layer;
         online::TraversabilityCostLayer costs(rig, std::move(model), layer_options, std::move(bank),
                                               [&layer](std::shared_ptr<const TraversabilityMap> map, double stamp) {
@@ -742,7 +744,7 @@ namespace trav::app
         json["seed"] = options.seed;
         json["model"] = options.model;
         json["device"] = options.device;
-        json["prototypes"] = online::toString(options.mode);
+        json["prototypes"] = online::toString(options.prototypes.mode);
         json["initial_bank"] = bank_path.empty() ? nlohmann::ordered_json() : nlohmann::ordered_json(bank_path);
         json["start"] = {{"x", summary.start.x}, {"y", summary.start.y}, {"yaw", summary.start.yaw}};
         json["goal"] = {{"x", summary.goal.x()}, {"y", summary.goal.y()},

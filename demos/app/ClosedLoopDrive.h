@@ -139,7 +139,7 @@ namespace trav::app
         double collision_spacing = 0.1;   ///< footprint grid [m] and the travel between two checks, > 0
         std::string device = "cpu";
         int threads = 1;  ///< LibTorch intra-op CPU threads (0: LibTorch's default), >= 0
-        online::PrototypeMode mode = online::PrototypeMode::Adaptive;
+        online::PrototypeBankOptions prototypes;  ///< the queue (as LiveRunOptions::prototypes)
         std::string bank;         ///< the bank to start from (see initialPrototypeBank)
         /// \brief Adaptive without `bank`: start from `<model>/prototypes.json` (the training set's prototypes,
         /// written by trav train) when it exists, and adapt from there. False: a fresh queue, which scores every

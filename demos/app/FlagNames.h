@@ -1,8 +1,8 @@
 #pragma once
 /// \file
 /// \brief The command-line flag of each options field, so that an options struct's validate() message names what
-/// the user typed: "trav run: layer.prototypes.min_support: must be >= 1" becomes "trav run: --min-support
-/// (layer.prototypes.min_support): must be >= 1". The libraries keep naming their fields (they know no CLI).
+/// the user typed: "trav run: prototypes.min_support: must be >= 1" becomes "trav run: --min-support
+/// (prototypes.min_support): must be >= 1". The libraries keep naming their fields (they know no CLI).
 
 #include "trav/core/Error.h"
 
@@ -17,7 +17,7 @@ namespace trav::app
     class FlagNames
     {
     public:
-        /// \brief `flag` sets `field` (the path validate() names, e.g. "layer.prototypes.min_support").
+        /// \brief `flag` sets `field` (the path validate() names, e.g. "prototypes.min_support").
         void add(std::string flag, std::string field)
         {
             fields_.emplace_back(std::move(field), std::move(flag));

@@ -115,12 +115,10 @@ namespace trav::app
     }
 
     online::PrototypeBank initialPrototypeBank(const std::string &model, const std::string &bank_path,
-                                               online::PrototypeMode mode, online::PrototypeBankOptions bank_options,
-                                               int dimension)
+                                               const online::PrototypeBankOptions &bank_options, int dimension)
     {
-        bank_options.mode = mode;
         std::string path = bank_path;
-        if (path.empty() && mode == online::PrototypeMode::Fixed)
+        if (path.empty() && bank_options.mode == online::PrototypeMode::Fixed)
         {
             path = (fs::path(model) / "prototypes.json").string();
             if (!fs::exists(path))
@@ -157,6 +155,8 @@ namespace trav::app
             return "goal: must be finite";
         if (std::string problem = layer.validate(); !problem.empty())
             return "layer." + problem;
+        if (std::string problem = prototypes.validate(); !problem.empty())
+            return "prototypes." + problem;
         if (std::string problem = vehicle_planning.validate(); !problem.empty())
             return problem;
         return planning.validate();
@@ -201,8 +201,8 @@ namespace trav::app
         learning::TraversabilityModel model = learning::TraversabilityModel::load(options.model, inference);
         const online::CostLayerOptions layer_options = layerOptionsFor(options.layer, model, options.model, options.similarity_mapping,
                                                                        options.calibration);
-        online::PrototypeBank bank = initialPrototypeBank(options.model, options.bank, options.mode,
-                                                          options.layer.prototypes, model.config().feature_dim);
+        online::PrototypeBank bank = initialPrototypeBank(options.model, options.bank, options.prototypes,
+                                                          model.config().feature_dim);
         prepareOutput(options.out);
 
         plugin::CostLayer layer;
@@ -352,7 +352,7 @@ namespace trav::app
             throw InputError(frames_csv_path + ": cannot write the per-frame timings");
         nlohmann::ordered_json run;
         run["drive"] = drive.folder();
-        run["method"] = options.method.empty() ? "trav-" + std::string(online::toString(options.mode)) : options.method;
+        run["method"] = options.method.empty() ? "trav-" + std::string(online::toString(options.prototypes.mode)) : options.method;
         run["frames"] = summary.frames;
         run["model"] = options.model;
         run["calibration"] = options.calibration.empty() ? nlohmann::ordered_json() : nlohmann::ordered_json(options.calibration);

@@ -33,7 +33,9 @@ namespace trav::app
         /// \brief LibTorch intra-op CPU threads (0: LibTorch's default), >= 0. One by default: on a 2-core CPU
         /// the obstacle detector runs on the other core (docs/BENCHMARKS.md, "The live loop").
         int threads = 1;
-        online::PrototypeMode mode = online::PrototypeMode::Adaptive;
+        /// \brief The prototype queue: adaptive (CRP, eq. in section III-D) or fixed, capacity, alpha, momentum,
+        /// min_support; they replace a loaded bank's stored options.
+        online::PrototypeBankOptions prototypes;
         /// \brief The bank to start from; empty: a fresh queue (Adaptive) or `<model>/prototypes.json`
         /// (Fixed: the training set's prototypes).
         std::string bank;
@@ -114,7 +116,7 @@ namespace trav::app
     /// or `<model>/prototypes.json` (Fixed: the training set's). \throws InputError when the file is missing
     /// or its dimension is not the model's `dimension`.
     online::PrototypeBank initialPrototypeBank(const std::string &model, const std::string &bank_path,
-                                               online::PrototypeMode mode, online::PrototypeBankOptions bank_options,
+                                               const online::PrototypeBankOptions &bank_options,
                                                int dimension);
 
     using FrameDone = std::function<void(std::size_t done, std::size_t total, const online::CostLayerFrame &frame)>;

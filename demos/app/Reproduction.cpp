@@ -259,7 +259,7 @@ namespace trav::app
             o.device = options_.device;
             if (options_.threads > 0)
                 o.threads = options_.threads;
-            o.mode = mode;
+            o.prototypes.mode = mode;
             // Section III-D: the adaptive queue opens its first prototype from the first wheel sample of the drive
             // (a queue that starts from the training set's K-means centres holds nearly every sample within alpha
             // already, so adaptive would equal fixed); fixed uses the training set's bank.

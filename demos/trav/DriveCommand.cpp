@@ -41,7 +41,7 @@ namespace trav::app
             cli.options.scenario = sim::parseScenario(cli.scenario);
             cli.options.simulation.time_of_day = sim::parseTimeOfDay(cli.time_of_day);
             io::requireCompleteFolder(cli.options.model, "--model");
-            cli.options.mode = online::parsePrototypeMode(cli.prototypes);
+            cli.options.prototypes.mode = online::parsePrototypeMode(cli.prototypes);
             cli.options.start_at_seeded_point = !cli.start_at_route_origin;
             if (!cli.goal.empty())
             {

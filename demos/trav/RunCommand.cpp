@@ -28,7 +28,7 @@ namespace trav::app
         int runLive(RunCli cli)
         {
             io::requireCompleteFolder(cli.options.model, "--model");
-            cli.options.mode = online::parsePrototypeMode(cli.prototypes);
+            cli.options.prototypes.mode = online::parsePrototypeMode(cli.prototypes);
             if (!cli.plan.empty())
             {
                 const std::vector<double> goal = parseNumberList(cli.plan, 2, "--plan");
@@ -79,15 +79,15 @@ namespace trav::app
                             "adaptive (learn while driving) or fixed (the training set's, never updated)")
             ->capture_default_str();
         command->add_option("--bank", cli->options.bank, "start from this prototype bank (prototypes.json)");
-        addFieldOption(*command, cli->flags, "--capacity", "layer.prototypes.capacity", cli->options.layer.prototypes.capacity,
+        addFieldOption(*command, cli->flags, "--capacity", "prototypes.capacity", cli->options.prototypes.capacity,
                             "most prototypes the queue holds (then the closest two merge)")
             ->capture_default_str();
-        addFieldOption(*command, cli->flags, "--alpha", "layer.prototypes.new_prototype_similarity", cli->options.layer.prototypes.new_prototype_similarity,
+        addFieldOption(*command, cli->flags, "--alpha", "prototypes.new_prototype_similarity", cli->options.prototypes.new_prototype_similarity,
                             "a wheel sample less similar than this to every prototype opens a new one")
             ->capture_default_str();
-        addFieldOption(*command, cli->flags, "--momentum", "layer.prototypes.momentum", cli->options.layer.prototypes.momentum, "momentum of a prototype's update")
+        addFieldOption(*command, cli->flags, "--momentum", "prototypes.momentum", cli->options.prototypes.momentum, "momentum of a prototype's update")
             ->capture_default_str();
-        addFieldOption(*command, cli->flags, "--min-support", "layer.prototypes.min_support", cli->options.layer.prototypes.min_support,
+        addFieldOption(*command, cli->flags, "--min-support", "prototypes.min_support", cli->options.prototypes.min_support,
                             "wheel samples a new prototype needs before it counts in T (adaptive; 1 = the paper)")
             ->capture_default_str();
         addFieldOption(*command, cli->flags, "--wheel-margin", "layer.wheel_sample_margin", cli->options.layer.wheel_sample_margin,

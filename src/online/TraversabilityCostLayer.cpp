@@ -59,8 +59,6 @@ namespace trav::online
             return "bev." + problem;
         if (bev.rows != bev.cols)
             return "bev: the wheel tracks and obstacles need a square BEV";
-        if (std::string problem = prototypes.validate(); !problem.empty())
-            return "prototypes." + problem;
         if (std::string problem = mapping.validate(); !problem.empty())
             return problem;
         if (std::string problem = wheels.validate(); !problem.empty())

@@ -37,7 +37,7 @@ namespace trav::online
     struct CostLayerOptions
     {
         bev::BevOptions bev;
-        PrototypeBankOptions prototypes;
+        // The prototype queue's options are the bank's own (PrototypeBank::options()): the layer takes the bank.
         /// \brief Similarity -> T (linear by default; `trav run --similarity-mapping model` uses the model's fit).
         SimilarityMapping mapping;
         /// \brief Applied to T after `mapping` (before the obstacle override) when set: a calibration fitted on
