@@ -2,12 +2,25 @@
 
 #include <ompl/base/StateSpace.h>
 
-#include <algorithm>
 #include <cmath>
-#include <limits>
 
 namespace trav::planners::detail
 {
+    namespace
+    {
+        constexpr std::int64_t kLateralBits = 21;  // |u|, v < 2^20 cells
+        constexpr std::int64_t kLateralLimit = std::int64_t{1} << (kLateralBits - 1);
+        constexpr std::size_t kInitialSlots = std::size_t{1} << 12;
+
+        std::size_t mix(std::uint64_t key)
+        {
+            key ^= key >> 33U;
+            key *= 0xff51afd7ed558ccdULL;
+            key ^= key >> 33U;
+            return static_cast<std::size_t>(key);
+        }
+    }  // namespace
+
     void CurveStateDeleter::operator()(ompl::base::State *s) const
     {
         if (curve != nullptr && s != nullptr)
@@ -18,61 +31,37 @@ namespace trav::planners::detail
     {
         origin_.reset();
         from_.reset();
-        entries_ = ZeroedArray<float>();
         curve_.reset();
+        slots_.clear();
         cell_ = 0.0;
         bins_ = 0;
         bin_size_ = 0.0;
-        half_width_ = 0;
         solved_ = 0;
         asked_ = 0;
     }
 
-    bool CurveLengthTable::configure(const curves::PlanarCurveModel &curve, double cell, int bins, double reach)
+    bool CurveLengthTable::configure(const curves::PlanarCurveModel &curve, double cell, int bins)
     {
-        if (curve.kind() == curves::CurveKind::Straight || !(cell > 0.0) || bins <= 0 || !(reach > 0.0) ||
-            !std::isfinite(cell) || !std::isfinite(reach))
+        if (curve.kind() == curves::CurveKind::Straight || !(cell > 0.0) || !std::isfinite(cell) || bins <= 0 ||
+            bins >= (1 << 12))
         {
             reset();
             return false;
         }
-        // Entries per unit of half width w: (2w + 1) u values x (w + 1) v values x bins.
-        const auto bytes = [bins](std::int64_t w) {
-            return static_cast<double>(2 * w + 1) * static_cast<double>(w + 1) * bins * sizeof(float);
-        };
-        std::int64_t half_width = static_cast<std::int64_t>(std::ceil(reach / cell));
-        if (bytes(half_width) > static_cast<double>(kMaxBytes))
-        {
-            // (2w + 1)(w + 1) ~ 2 w^2: start from the estimate, then step down to the exact fit.
-            half_width = static_cast<std::int64_t>(std::sqrt(static_cast<double>(kMaxBytes) / (2.0 * bins * sizeof(float))));
-            while (half_width > 0 && bytes(half_width) > static_cast<double>(kMaxBytes))
-                --half_width;
-        }
-        if (half_width <= 0)
-        {
-            reset();
-            return false;
-        }
-        const bool same = curve_ != nullptr && curve_->kind() == curve.kind() &&
-                          curve_->turningRadius() == curve.turningRadius() && cell_ == cell && bins_ == bins &&
-                          half_width <= half_width_;
-        if (same)
+        if (curve_ != nullptr && curve_->kind() == curve.kind() && curve_->turningRadius() == curve.turningRadius() &&
+            cell_ == cell && bins_ == bins)
             return true;
-
         reset();
-        const std::size_t count = static_cast<std::size_t>(2 * half_width + 1) *
-                                  static_cast<std::size_t>(half_width + 1) * static_cast<std::size_t>(bins);
-        entries_ = ZeroedArray<float>(count);
         curve_ = std::make_unique<curves::PlanarCurveModel>(curve);
         from_ = std::unique_ptr<ompl::base::State, CurveStateDeleter>(curve_->space()->allocState(),
-                                                                 CurveStateDeleter{curve_.get()});
+                                                                      CurveStateDeleter{curve_.get()});
         origin_ = std::unique_ptr<ompl::base::State, CurveStateDeleter>(curve_->space()->allocState(),
-                                                                   CurveStateDeleter{curve_.get()});
+                                                                        CurveStateDeleter{curve_.get()});
         curves::setPose(origin_.get(), 0.0, 0.0, 0.0);
         cell_ = cell;
         bins_ = bins;
         bin_size_ = 2.0 * M_PI / bins;
-        half_width_ = half_width;
+        slots_.assign(kInitialSlots, Slot{});
         return true;
     }
 
@@ -80,6 +69,22 @@ namespace trav::planners::detail
     {
         curves::setPose(from_.get(), u, v, theta);
         return curve_->length(from_.get(), origin_.get());
+    }
+
+    void CurveLengthTable::grow()
+    {
+        std::vector<Slot> old(slots_.size() * 2);
+        old.swap(slots_);
+        const std::size_t mask = slots_.size() - 1;
+        for (const Slot &slot : old)
+        {
+            if (slot.key == 0)
+                continue;
+            std::size_t i = mix(slot.key) & mask;
+            while (slots_[i].key != 0)
+                i = (i + 1) & mask;
+            slots_[i] = slot;
+        }
     }
 
     double CurveLengthTable::length(const curves::Pose2D &pose, const TrigPose &goal)
@@ -90,7 +95,7 @@ namespace trav::planners::detail
         const double u = goal.c * dx + goal.s * dy;
         const double v = -goal.s * dx + goal.c * dy;
         const double theta = curves::wrapAngle(pose.yaw - goal.yaw);
-        const double limit = (static_cast<double>(half_width_) + 0.5) * cell_;
+        const double limit = (static_cast<double>(kLateralLimit) - 1.0) * cell_;
         if (!(std::abs(u) < limit && std::abs(v) < limit))
             return exactLength(u, v, theta);
 
@@ -105,19 +110,33 @@ namespace trav::planners::detail
             iv = -iv;
             ith = (bins_ - ith) % bins_;
         }
-        const std::size_t slot =
-            (static_cast<std::size_t>(iu + half_width_) * static_cast<std::size_t>(half_width_ + 1) +
-             static_cast<std::size_t>(iv)) *
-                static_cast<std::size_t>(bins_) +
-            static_cast<std::size_t>(ith);
-        float &entry = entries_[slot];
-        if (entry == 0.0F)
+        const std::uint64_t key =
+            ((static_cast<std::uint64_t>(iu + kLateralLimit) << kLateralBits | static_cast<std::uint64_t>(iv)) << 12U |
+             static_cast<std::uint64_t>(ith)) +
+            1U;
+        std::size_t mask = slots_.size() - 1;
+        std::size_t i = mix(key) & mask;
+        while (slots_[i].key != 0)
         {
-            const double exact = exactLength(static_cast<double>(iu) * cell_, static_cast<double>(iv) * cell_,
-                                             static_cast<double>(ith) * bin_size_);
-            entry = std::max(static_cast<float>(exact), std::numeric_limits<float>::min());
-            ++solved_;
+            if (slots_[i].key == key)
+                return slots_[i].length;
+            i = (i + 1) & mask;
         }
-        return entry == std::numeric_limits<float>::min() ? 0.0 : static_cast<double>(entry);
+        if (solved_ >= kMaxEntries)
+            return exactLength(u, v, theta);  // full: this pose unrounded, as beyond the table
+        const auto stored = static_cast<float>(exactLength(static_cast<double>(iu) * cell_,
+                                                           static_cast<double>(iv) * cell_,
+                                                           static_cast<double>(ith) * bin_size_));
+        if (2 * (solved_ + 1) > slots_.size())
+        {
+            grow();
+            mask = slots_.size() - 1;
+            i = mix(key) & mask;
+            while (slots_[i].key != 0)
+                i = (i + 1) & mask;
+        }
+        slots_[i] = {key, stored};
+        ++solved_;
+        return stored;
     }
 }  // namespace trav::planners::detail

@@ -495,9 +495,9 @@ namespace trav::planners
             check_yaw_step = fast_check ? sampling->checkYawStep() : 0.0;
 
             // The table serves the heuristic's curve term only on the field path (there it is min_state_cost x
-            // the curve length); any state of the bounds lies within their diagonal of the goal.
+            // the curve length).
             if (use_curve_length_table && !field.empty())
-                curve_table.configure(curve, cell, bins, std::hypot(xmax - xmin, ymax - ymin));
+                curve_table.configure(curve, cell, bins);
             else
                 curve_table.reset();
         }

@@ -7,7 +7,7 @@ namespace trav::planners::detail
     void LatticeIndex::configure(std::int64_t cell_count)
     {
         const bool dense = cell_count <= kMaxDenseCells;
-        if (dense && dense_mode_ && static_cast<std::int64_t>(dense_.size()) == std::max<std::int64_t>(cell_count, 0))
+        if (dense && dense_mode_ && static_cast<std::int64_t>(dense_.size()) == cell_count)
         {
             clear();  // same lattice: only the touched entries need resetting
             return;
@@ -18,11 +18,11 @@ namespace trav::planners::detail
         hashed_count_ = 0;
         if (dense_mode_)
         {
-            dense_ = ZeroedArray<int>(static_cast<std::size_t>(std::max<std::int64_t>(cell_count, 0)));
+            dense_.assign(static_cast<std::size_t>(std::max<std::int64_t>(cell_count, 0)), -1);
         }
         else
         {
-            dense_ = ZeroedArray<int>();
+            std::vector<int>().swap(dense_);
             table_.assign(std::size_t{1} << 16U, Slot{});
         }
     }
@@ -31,7 +31,7 @@ namespace trav::planners::detail
     {
         if (dense_mode_)
         {
-            dense_[static_cast<std::size_t>(cell)] = node + 1;
+            dense_[static_cast<std::size_t>(cell)] = node;
             touched_.push_back(cell);
             return;
         }
@@ -82,7 +82,7 @@ namespace trav::planners::detail
         if (dense_mode_)
         {
             for (const std::int64_t cell : touched_)
-                dense_[static_cast<std::size_t>(cell)] = 0;
+                dense_[static_cast<std::size_t>(cell)] = -1;
             touched_.clear();
         }
         else

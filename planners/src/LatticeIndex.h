@@ -3,8 +3,6 @@
 /// \brief Private: the closed-set index of HybridAStar, mapping a lattice cell (x cell, y cell, heading
 /// bin) to the node that occupies it.
 
-#include "ZeroedArray.h"
-
 #include <cstddef>
 #include <cstdint>
 #include <vector>
@@ -12,10 +10,8 @@
 namespace trav::planners::detail
 {
     /// \brief Maps lattice cells to node indices. A flat array when the lattice is small enough (the
-    /// usual case: a 300 x 300 x 72 lattice is 26 MB), an open-addressing hash table otherwise. Neither
-    /// configure() nor clear() costs O(lattice): the array holds node + 1 in calloc'd memory, whose pages are
-    /// mapped only where the search writes (filling 26 MB with -1 at each new planner's setup took ~4 ms,
-    /// half a typical query: docs/BENCHMARKS.md), and clear() resets the cells the last search touched.
+    /// usual case: a 300 x 300 x 72 lattice is 26 MB), an open-addressing hash table otherwise. clear() costs
+    /// O(cells touched by the last search), never O(lattice).
     class LatticeIndex
     {
     public:
@@ -28,7 +24,7 @@ namespace trav::planners::detail
         int find(std::int64_t cell) const
         {
             if (dense_mode_)
-                return dense_[static_cast<std::size_t>(cell)] - 1;
+                return dense_[static_cast<std::size_t>(cell)];
             return findHashed(cell);
         }
         /// \brief Records that `node` occupies `cell` (which must be free).
@@ -59,7 +55,7 @@ namespace trav::planners::detail
         }
 
         bool dense_mode_ = true;
-        ZeroedArray<int> dense_;  // node + 1; 0 = free
+        std::vector<int> dense_;
         std::vector<std::int64_t> touched_;
         std::vector<Slot> table_;
         std::size_t hashed_count_ = 0;

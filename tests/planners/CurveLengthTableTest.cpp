@@ -13,6 +13,8 @@
 #include <cmath>
 #include <memory>
 #include <random>
+#include <utility>
+#include <vector>
 
 namespace trav::planners::test
 {
@@ -72,7 +74,7 @@ namespace trav::planners::test
         for (const Curve &c : curves())
         {
             detail::CurveLengthTable table;
-            ASSERT_TRUE(table.configure(c.model, kCell, kBins, 15.0)) << c.name;
+            ASSERT_TRUE(table.configure(c.model, kCell, kBins)) << c.name;
             for (int i = 0; i < 300; ++i)
             {
                 const curves::Pose2D goal{pos(rng), pos(rng), yaw(rng)};
@@ -96,7 +98,7 @@ namespace trav::planners::test
         for (const Curve &c : curves())
         {
             detail::CurveLengthTable table;
-            ASSERT_TRUE(table.configure(c.model, kCell, kBins, 15.0));
+            ASSERT_TRUE(table.configure(c.model, kCell, kBins));
             const curves::Pose2D goal{3.0, -1.0, 2.0};
             double worst_relative = 0.0;
             for (int i = 0; i < 500; ++i)
@@ -123,25 +125,49 @@ namespace trav::planners::test
         }
     }
 
-    TEST(CurveLengthTable, BeyondItsReachPosesAreSolvedExactly)
+    TEST(CurveLengthTable, ServesThousandsOfEntriesAcrossItsGrowth)
     {
-        for (const Curve &c : curves())
+        // More entries than the first slots hold: every one must survive the rehashing.
+        const Curve c = curves().front();
+        detail::CurveLengthTable table;
+        ASSERT_TRUE(table.configure(c.model, kCell, kBins));
+        const curves::Pose2D goal{0.0, 0.0, 0.0};
+        std::vector<std::pair<curves::Pose2D, double>> asked;
+        for (int iu = -20; iu < 20; ++iu)
+            for (int iv = 0; iv < 20; ++iv)
+                for (int k = 0; k < kBins; k += 12)
+                {
+                    const curves::Pose2D pose = latticePose(goal, iu, iv, k);
+                    asked.emplace_back(pose, table.length(pose, trig(goal)));
+                }
+        EXPECT_EQ(table.solvedCount(), asked.size());
+        for (const auto &[pose, first] : asked)
         {
-            detail::CurveLengthTable table;
-            ASSERT_TRUE(table.configure(c.model, kCell, kBins, 4.0));
-            EXPECT_EQ(table.halfWidth(), 20);
-            const curves::Pose2D goal{0.0, 0.0, 0.3};
-            const curves::Pose2D far{9.03, -6.17, 1.234};  // off the lattice, 20+ cells away
-            EXPECT_DOUBLE_EQ(table.length(far, trig(goal)), exact(c.model, far, goal)) << c.name;
-            EXPECT_EQ(table.solvedCount(), 0U);
+            ASSERT_EQ(table.length(pose, trig(goal)), first);
+            ASSERT_NEAR(first, exact(c.model, pose, goal), 1e-4);
         }
+        EXPECT_EQ(table.solvedCount(), asked.size());
+    }
+
+    TEST(CurveLengthTable, PosesBeyondItsKeysAreSolvedExactly)
+    {
+        // Keys hold 2^20 cells each way: with 0.1 mm cells that is 104 m, so a pose 150 m away is solved
+        // exactly, unrounded, and not stored.
+        const Curve c = curves().front();
+        detail::CurveLengthTable table;
+        ASSERT_TRUE(table.configure(c.model, 1e-4, kBins));
+        const curves::Pose2D goal{0.0, 0.0, 0.3};
+        const curves::Pose2D far{150.03, -6.17, 1.234};
+        EXPECT_DOUBLE_EQ(table.length(far, trig(goal)), exact(c.model, far, goal));
+        EXPECT_EQ(table.solvedCount(), 0U);
+        EXPECT_EQ(table.askedCount(), 1U);
     }
 
     TEST(CurveLengthTable, KeepsItsEntriesForEveryGoalUntilTheCurveOrLatticeChanges)
     {
         const Curve c = curves().front();
         detail::CurveLengthTable table;
-        ASSERT_TRUE(table.configure(c.model, kCell, kBins, 10.0));
+        ASSERT_TRUE(table.configure(c.model, kCell, kBins));
         const curves::Pose2D goal_a{0.0, 0.0, 0.0};
         const curves::Pose2D goal_b{7.0, -3.0, 1.0};
         // The same relative pose from two goals is one entry.
@@ -156,13 +182,13 @@ namespace trav::planners::test
         table.length(latticePose(goal_a, 12, 7, kBins - 30), trig(goal_a));
         EXPECT_EQ(table.solvedCount(), 1U);
 
-        ASSERT_TRUE(table.configure(c.model, kCell, kBins, 8.0));  // smaller reach: kept
+        ASSERT_TRUE(table.configure(c.model, kCell, kBins));  // unchanged: kept
         EXPECT_EQ(table.solvedCount(), 1U);
-        ASSERT_TRUE(table.configure(c.model, kCell, 36, 8.0));  // other bins: rebuilt
+        ASSERT_TRUE(table.configure(c.model, kCell, 36));  // other bins: rebuilt
         EXPECT_EQ(table.solvedCount(), 0U);
         const curves::PlanarCurveModel wider(std::make_shared<ob::ReedsSheppStateSpace>(2.0 * kRadius));
         table.length(pose_a, trig(goal_a));
-        ASSERT_TRUE(table.configure(wider, kCell, 36, 8.0));  // other radius: rebuilt
+        ASSERT_TRUE(table.configure(wider, kCell, 36));  // other radius: rebuilt
         EXPECT_EQ(table.solvedCount(), 0U);
         EXPECT_NEAR(table.length(pose_a, trig(goal_a)), exact(wider, pose_a, goal_a), 1e-4);
     }
@@ -171,16 +197,13 @@ namespace trav::planners::test
     {
         detail::CurveLengthTable table;
         const curves::PlanarCurveModel straight(std::make_shared<ob::SE2StateSpace>());
-        EXPECT_FALSE(table.configure(straight, kCell, kBins, 10.0));
+        EXPECT_FALSE(table.configure(straight, kCell, kBins));
         EXPECT_FALSE(table.enabled());
         const Curve c = curves().front();
-        EXPECT_FALSE(table.configure(c.model, 0.0, kBins, 10.0));
-        EXPECT_FALSE(table.configure(c.model, kCell, 0, 10.0));
-        EXPECT_FALSE(table.configure(c.model, kCell, kBins, std::nan("")));
-        // A reach far beyond the memory cap is clipped, not refused.
-        ASSERT_TRUE(table.configure(c.model, 0.01, kBins, 1e6));
-        const double entries = (2.0 * table.halfWidth() + 1) * (table.halfWidth() + 1) * kBins;
-        EXPECT_LE(entries * sizeof(float), static_cast<double>(detail::CurveLengthTable::kMaxBytes));
-        EXPECT_GT(entries * sizeof(float), 0.95 * static_cast<double>(detail::CurveLengthTable::kMaxBytes));
+        EXPECT_FALSE(table.configure(c.model, 0.0, kBins));
+        EXPECT_FALSE(table.configure(c.model, kCell, 0));
+        EXPECT_FALSE(table.configure(c.model, std::nan(""), kBins));
+        EXPECT_TRUE(table.configure(c.model, kCell, kBins));
+        EXPECT_TRUE(table.enabled());
     }
 }  // namespace trav::planners::test

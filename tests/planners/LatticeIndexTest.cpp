@@ -11,7 +11,7 @@ namespace trav::planners::test
 {
     TEST(LatticeIndex, DenseAndHashedModesAgreeWithAMap)
     {
-        // The dense array stores node + 1 over zeroed pages: node 0 and untouched cells must stay distinct.
+        // Node 0 and untouched cells must stay distinct in both modes.
         for (const std::int64_t cells : {std::int64_t{300} * 300 * 72, detail::LatticeIndex::kMaxDenseCells + 1})
         {
             detail::LatticeIndex index;

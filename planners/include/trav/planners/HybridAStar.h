@@ -137,9 +137,9 @@ namespace trav::planners
     /// both goal axes, heading bins), each entry the exact curve length from that lattice pose, solved the
     /// first time it is asked for and kept between solves (the lengths depend only on the relative pose, so
     /// they serve every goal). The rounding is the closed set's own (a pose at most cell_size / sqrt(2) [m]
-    /// and half a bin away), so the value can exceed the state's exact length by about that much; the table
-    /// covers the bounds' diagonal around the goal up to 64 MiB (mirror symmetry halves it), farther poses
-    /// are solved exactly.
+    /// and half a bin away), so the value can differ from the state's exact length by about that much. The
+    /// entries (16 bytes each, at most 2^21) live in a hash table kept by the planner: a fresh planner pays
+    /// one solve per lattice pose its search asks for, a planner that replans pays almost none.
     class HybridAStar : public ompl::base::Planner
     {
     public:
