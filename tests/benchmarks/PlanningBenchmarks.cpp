@@ -73,11 +73,14 @@ namespace
     }
     BENCHMARK(BM_MotionCost)->Arg(0)->Arg(1)->Arg(2)->ArgName("space");
 
+    // One planner answers the 20 queries in turn (as a vehicle's planner replans): its curve-length table
+    // (arg "table") persists between them. Args: space (1 Dubins, 2 Reeds-Shepp), table (0 / 1).
     void BM_HybridAStarQuery(benchmark::State &state)
     {
-        Bench bench(SpaceType::Dubins);
+        Bench bench(state.range(0) == 2 ? SpaceType::ReedsShepp : SpaceType::Dubins);
         ompl::geometric::SimpleSetup &ss = *bench.planning.setup;
         auto planner = std::make_shared<trav::planners::HybridAStar>(ss.getSpaceInformation());
+        planner->params().setParam("use_curve_length_table", state.range(1) != 0 ? "1" : "0");
         ss.setPlanner(planner);
         // Valid ~40 m queries from the random states.
         std::vector<std::pair<std::size_t, std::size_t>> queries;
@@ -104,7 +107,10 @@ namespace
         }
         state.counters["solved_fraction"] = static_cast<double>(solved) / static_cast<double>(state.iterations());
     }
-    BENCHMARK(BM_HybridAStarQuery)->Unit(benchmark::kMillisecond);
+    BENCHMARK(BM_HybridAStarQuery)
+        ->ArgsProduct({{1, 2}, {0, 1}})
+        ->ArgNames({"space", "table"})
+        ->Unit(benchmark::kMillisecond);
 }  // namespace
 
 BENCHMARK_MAIN();
