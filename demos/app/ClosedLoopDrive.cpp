@@ -255,8 +255,7 @@ namespace trav::app
         if (hasPath())
         {
             updateNearest(state.rear_axle);
-            const double lookahead = std::max(vehicle_.min_lookahead, state.speed * vehicle_.lookahead_time);
-            const double wanted_s = s_[nearest_] + lookahead;
+            const double wanted_s = s_[nearest_] + sim::lookaheadDistance(vehicle_, state.speed);
             Eigen::Vector2d target;
             if (wanted_s <= s_.back())
             {
@@ -269,13 +268,7 @@ namespace trav::app
                 const double beyond = wanted_s - s_.back();
                 target = {end.x + beyond * std::cos(end.yaw), end.y + beyond * std::sin(end.yaw)};
             }
-            const Eigen::Vector2d to_target = target - state.rear_axle;
-            const double alpha = curves::wrapAngle(std::atan2(to_target.y(), to_target.x()) - state.yaw);
-            const double wanted = std::atan(2.0 * wheelbase * std::sin(alpha) / std::max(to_target.norm(), 1e-6));
-            const double limited = std::clamp(wanted, -vehicle_.max_steering, vehicle_.max_steering);
-            const double max_change = vehicle_.max_steering_rate * dt;
-            state.steering = std::clamp(state.steering + std::clamp(limited - state.steering, -max_change, max_change),
-                                        -vehicle_.max_steering, vehicle_.max_steering);
+            sim::steerTowards(state, target, vehicle_, dt);
 
             const double curvature = curvatureAhead(std::max(10.0, 2.0 * state.speed));
             const double in_curve = std::sqrt(vehicle_.max_lateral_acceleration / std::max(curvature, 1e-6));
@@ -285,8 +278,7 @@ namespace trav::app
         const double change = target_speed - state.speed;
         state.speed = std::max(0.0, state.speed + std::clamp(change, -braking_ * dt, vehicle_.max_acceleration * dt));
         const double moved = state.speed * dt;
-        state.rear_axle += moved * Eigen::Vector2d(std::cos(state.yaw), std::sin(state.yaw));
-        state.yaw = curves::wrapAngle(state.yaw + moved * std::tan(state.steering) / wheelbase);
+        sim::advance(state, moved, wheelbase);
         return moved;
     }
 

@@ -28,13 +28,8 @@
 namespace trav::app
 {
     /// \brief The planar state of the driven vehicle (reference point: the rear axle centre).
-    struct VehicleMotion
+    struct VehicleMotion : sim::BicycleState  // speed >= 0 here: the follower drives forward only
     {
-        Eigen::Vector2d rear_axle = Eigen::Vector2d::Zero();  ///< [m], world frame
-        double yaw = 0.0;                                     ///< heading [rad]
-        double speed = 0.0;                                   ///< [m/s], >= 0 (forward only)
-        double steering = 0.0;                                ///< front-wheel angle [rad]
-
         curves::Pose2D pose() const
         {
             return {rear_axle.x(), rear_axle.y(), yaw};

@@ -63,13 +63,7 @@ namespace trav::sim
             std::size_t index_ = 0;
         };
 
-        struct PlanarState
-        {
-            Eigen::Vector2d rear_axle = Eigen::Vector2d::Zero();
-            double yaw = 0.0;
-            double speed = 0.0;
-            double steering = 0.0;
-        };
+        using PlanarState = BicycleState;
 
         double wrapAngle(double angle)
         {
@@ -97,27 +91,12 @@ namespace trav::sim
             void step(PlanarState &state, double time, double dt)
             {
                 const double s = follower_.nearestS(state.rear_axle);
-                steer(state, s, dt);
+                steerTowards(state, route_.at(s + lookaheadDistance(options_, state.speed)).xy, options_, dt);
                 accelerate(state, s, time, dt);
-                const Eigen::Vector2d forward(std::cos(state.yaw), std::sin(state.yaw));
-                state.rear_axle += state.speed * dt * forward;
-                state.yaw =
-                    wrapAngle(state.yaw + state.speed * dt * std::tan(state.steering) / options_.geometry.wheelbase);
+                advance(state, state.speed * dt, options_.geometry.wheelbase);
             }
 
         private:
-            void steer(PlanarState &state, double s, double dt) const
-            {
-                const double lookahead = std::max(options_.min_lookahead, state.speed * options_.lookahead_time);
-                const Eigen::Vector2d to_target = route_.at(s + lookahead).xy - state.rear_axle;
-                const double alpha = wrapAngle(std::atan2(to_target.y(), to_target.x()) - state.yaw);
-                const double wanted = std::atan(2.0 * options_.geometry.wheelbase * std::sin(alpha) / to_target.norm());
-                const double limited = std::clamp(wanted, -options_.max_steering, options_.max_steering);
-                const double max_change = options_.max_steering_rate * dt;
-                state.steering =
-                    std::clamp(state.steering + std::clamp(limited - state.steering, -max_change, max_change),
-                               -options_.max_steering, options_.max_steering);
-            }
 
             void accelerate(PlanarState &state, double s, double time, double dt) const
             {
@@ -155,6 +134,29 @@ namespace trav::sim
             return "";
         }
     }  // namespace
+
+    double lookaheadDistance(const VehicleOptions &vehicle, double speed)
+    {
+        return std::max(vehicle.min_lookahead, speed * vehicle.lookahead_time);
+    }
+
+    void steerTowards(BicycleState &state, const Eigen::Vector2d &target, const VehicleOptions &vehicle, double dt)
+    {
+        const Eigen::Vector2d to_target = target - state.rear_axle;
+        const double alpha = wrapAngle(std::atan2(to_target.y(), to_target.x()) - state.yaw);
+        const double wanted =
+            std::atan(2.0 * vehicle.geometry.wheelbase * std::sin(alpha) / std::max(to_target.norm(), 1e-6));
+        const double limited = std::clamp(wanted, -vehicle.max_steering, vehicle.max_steering);
+        const double max_change = vehicle.max_steering_rate * dt;
+        state.steering = std::clamp(state.steering + std::clamp(limited - state.steering, -max_change, max_change),
+                                    -vehicle.max_steering, vehicle.max_steering);
+    }
+
+    void advance(BicycleState &state, double distance, double wheelbase)
+    {
+        state.rear_axle += distance * Eigen::Vector2d(std::cos(state.yaw), std::sin(state.yaw));
+        state.yaw = wrapAngle(state.yaw + distance * std::tan(state.steering) / wheelbase);
+    }
 
     Eigen::Isometry3d vehiclePoseOnTerrain(const World &world, const drive::VehicleGeometry &geometry,
                                            const Eigen::Vector2d &rear_axle, double yaw)

@@ -37,6 +37,28 @@ namespace trav::sim
         std::string validate() const;
     };
 
+    /// \brief The planar motion of a car-like vehicle (bicycle model about the rear axle).
+    struct BicycleState
+    {
+        Eigen::Vector2d rear_axle = Eigen::Vector2d::Zero();  ///< [m], world frame
+        double yaw = 0.0;                                     ///< heading [rad]
+        double speed = 0.0;                                   ///< [m/s]
+        double steering = 0.0;                                ///< front-wheel angle [rad]
+    };
+
+    /// \brief Pure pursuit's lookahead distance [m] at `speed` [m/s]: max(min_lookahead, speed x lookahead_time).
+    double lookaheadDistance(const VehicleOptions &vehicle, double speed);
+
+    /// \brief Pure pursuit (Coulter 1992): turns the front wheels towards atan(2 L sin(alpha) / d) for the point
+    /// `target` [m] (alpha its bearing from the heading [rad], d its distance from the rear axle [m], L the
+    /// wheelbase), limited to +/- max_steering and changing by at most max_steering_rate x dt [s]. The route
+    /// driver of the simulator and trav drive's path follower both steer with it.
+    void steerTowards(BicycleState &state, const Eigen::Vector2d &target, const VehicleOptions &vehicle, double dt);
+
+    /// \brief Bicycle kinematics, one explicit step: moves the rear axle `distance` [m] along the heading and
+    /// turns the heading by distance x tan(steering) / wheelbase [rad] (wrapped into [-pi, pi]).
+    void advance(BicycleState &state, double distance, double wheelbase);
+
     /// \brief One pose of the vehicle.
     struct VehicleState
     {
