@@ -1,8 +1,9 @@
 #pragma once
 /// \file
-/// \brief Private: atomic file writes for trav::learning (temporary file in the target's folder + rename),
-/// the same contract as trav::io::writeFileAtomically (include/trav/io/AtomicFile.h), re-implemented here
-/// because trav::learning builds without trav::io.
+/// \brief Private: trav::learning's file writes: src/common/AtomicFiles.h (trav::learning builds without
+/// trav::io, so it includes the header-only writer io's is made of), and serialisation to memory first.
+
+#include "../common/AtomicFiles.h"
 
 #include "trav/core/Error.h"
 
@@ -19,29 +20,13 @@
 
 namespace trav::learning
 {
-    /// \brief Calls `writer(temp_path)` (a temporary beside `path`, keeping its extension), then renames it
-    /// over `path`. On any failure the temporary is removed and `path` is untouched.
+    /// \brief Calls `writer(temp_path)` (a temporary beside `path`, keeping its extension), flushes it to disk and
+    /// renames it over `path` (src/common/AtomicFiles.h, trav's one atomic writer). On any failure the temporary
+    /// is removed and `path` is untouched.
     /// \throws InputError naming the path; whatever the writer throws.
     inline void writeAtomically(const std::string &path, const std::function<void(const std::string &)> &writer)
     {
-        namespace fs = std::filesystem;
-        const fs::path target(path);
-        const fs::path temp = target.parent_path() /
-                              (".tmp-" + std::to_string(::getpid()) + "-" + target.filename().string());
-        try
-        {
-            writer(temp.string());
-            std::error_code error;
-            fs::rename(temp, target, error);
-            if (error)
-                throw InputError(path + ": cannot write (rename failed: " + error.message() + ")");
-        }
-        catch (...)
-        {
-            std::error_code ignored;
-            fs::remove(temp, ignored);
-            throw;
-        }
+        common::writeFileAtomically(path, writer);
     }
 
     /// \brief What `serialise(stream)` writes, in memory. LibTorch's archive writer must never write a file itself:
