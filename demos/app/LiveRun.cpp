@@ -193,7 +193,8 @@ namespace trav::app
         const drive::VehicleGeometry &vehicle = drive.spec().vehicle;
         const plugin::PlanningOptions planning =
             options.vehicle_planning.applyTo(options.planning, vehicle, vehicle.min_turning_radius);
-        throwIfInvalid(planning, "trav run: planning for " + options.drive + "'s vehicle");
+        if (options.goal)
+            throwIfInvalid(planning, "trav run: planning for " + options.drive + "'s vehicle");
         if (options.threads > 0)
             at::set_num_threads(options.threads);
         learning::InferenceOptions inference;

@@ -3,9 +3,9 @@
 #include "trav/curves/OmplCompat.h"
 #include "trav/curves/RobustDubinsStateSpace.h"
 
+#include "CurveLengthTable.h"
 #include "LatticeIndex.h"
 #include "MotionPrimitives.h"
-#include "CurveLengthTable.h"
 #include "ObstacleHeuristic.h"
 #include "PrimitiveTables.h"
 
