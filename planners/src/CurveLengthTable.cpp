@@ -1,5 +1,7 @@
 #include "CurveLengthTable.h"
 
+#include "KeyHash.h"
+
 #include <ompl/base/StateSpace.h>
 
 #include <cmath>
@@ -11,14 +13,6 @@ namespace trav::planners::detail
         constexpr std::int64_t kLateralBits = 21;  // |u|, v < 2^20 cells
         constexpr std::int64_t kLateralLimit = std::int64_t{1} << (kLateralBits - 1);
         constexpr std::size_t kInitialSlots = std::size_t{1} << 12;
-
-        std::size_t mix(std::uint64_t key)
-        {
-            key ^= key >> 33U;
-            key *= 0xff51afd7ed558ccdULL;
-            key ^= key >> 33U;
-            return static_cast<std::size_t>(key);
-        }
     }  // namespace
 
     void CurveStateDeleter::operator()(ompl::base::State *s) const
@@ -80,7 +74,7 @@ namespace trav::planners::detail
         {
             if (slot.key == 0)
                 continue;
-            std::size_t i = mix(slot.key) & mask;
+            std::size_t i = mixKey(slot.key) & mask;
             while (slots_[i].key != 0)
                 i = (i + 1) & mask;
             slots_[i] = slot;
@@ -115,7 +109,7 @@ namespace trav::planners::detail
              static_cast<std::uint64_t>(ith)) +
             1U;
         std::size_t mask = slots_.size() - 1;
-        std::size_t i = mix(key) & mask;
+        std::size_t i = mixKey(key) & mask;
         while (slots_[i].key != 0)
         {
             if (slots_[i].key == key)
@@ -131,7 +125,7 @@ namespace trav::planners::detail
         {
             grow();
             mask = slots_.size() - 1;
-            i = mix(key) & mask;
+            i = mixKey(key) & mask;
             while (slots_[i].key != 0)
                 i = (i + 1) & mask;
         }

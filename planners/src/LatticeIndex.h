@@ -3,6 +3,8 @@
 /// \brief Private: the closed-set index of HybridAStar, mapping a lattice cell (x cell, y cell, heading
 /// bin) to the node that occupies it.
 
+#include "KeyHash.h"
+
 #include <cstddef>
 #include <cstdint>
 #include <vector>
@@ -47,11 +49,7 @@ namespace trav::planners::detail
         void growHash();
         static std::size_t hash(std::int64_t key)
         {
-            auto k = static_cast<std::uint64_t>(key);
-            k ^= k >> 33U;
-            k *= 0xff51afd7ed558ccdULL;
-            k ^= k >> 33U;
-            return static_cast<std::size_t>(k);
+            return mixKey(static_cast<std::uint64_t>(key));
         }
 
         bool dense_mode_ = true;
