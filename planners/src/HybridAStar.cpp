@@ -116,6 +116,10 @@ namespace trav::planners
         detail::LatticeIndex index;
         detail::ObstacleHeuristic obstacle;
         detail::CurveLengthTable curve_table;  // kept between solves: its entries hold for every goal
+        // The grid `obstacle` was built from and its downsampling: an unchanged grid (the same object from
+        // the objective, PlanarCostGrid.h) is not rebuilt after clear().
+        std::shared_ptr<const curves::PlanarCostGrid> obstacle_grid;
+        unsigned obstacle_downsample = 0;
         bool grid_from_source = false;
         bool grid_stale = false;
         // Analytic connections to try: SE2 -> Dubins of the turning radius; Dubins -> the space's;
@@ -124,7 +128,8 @@ namespace trav::planners
         std::vector<std::unique_ptr<curves::PlanarCurveModel>> analytic_curves;
         // Fast paths (PlanarCostField.h): primitive costs from the objective's field, primitive checks at
         // the motion validator's own sample poses.
-        curves::PlanarCostField field;  // empty: motionCost() / motionCostHeuristic()
+        // never null; empty: motionCost() / motionCostHeuristic()
+        std::shared_ptr<const curves::PlanarCostField> field = std::make_shared<const curves::PlanarCostField>();
         bool field_from_source = false;
         bool field_stale = false;
         bool fast_check = false;
@@ -257,7 +262,7 @@ namespace trav::planners
                          const ob::PlannerTerminationCondition &ptc)
         {
             far = false;
-            if (field.empty() || goal_state == nullptr)
+            if (field->empty() || goal_state == nullptr)
             {
                 double h = goal_state != nullptr ? opt->motionCostHeuristic(state, goal_state).value()
                                                  : opt->identityCost().value();
@@ -288,7 +293,7 @@ namespace trav::planners
                 {
                     const detail::TrigPose a{from.x, from.y, from.yaw, std::cos(from.yaw), std::sin(from.yaw)};
                     const double upper =
-                        field.min_state_cost *
+                        field->min_state_cost *
                         detail::curveLengthUpperBound(a, goal_trig, radius, curve.kind() == curves::CurveKind::ReedsShepp);
                     if (h2 > upper * (1.0 + 1e-9) + 1e-12)
                     {
@@ -299,7 +304,7 @@ namespace trav::planners
             }
             const double length =
                 curve_table.enabled() ? curve_table.length(from, goal_trig) : curve.length(state, goal_state);
-            const double h = field.min_state_cost * length;
+            const double h = field->min_state_cost * length;
             return better(h, h2) ? h2 : h;
         }
 
@@ -420,7 +425,7 @@ namespace trav::planners
             // With the field, a piece (a sub-curve of the connection, which is the space's curve between
             // its ends) costs the field's integral along the connection's own samples at the integration
             // step, as motionCost() samples the piece (PlanarCostField.h).
-            const bool field_cost = !field.empty() && analytic.kind() == curve.kind();
+            const bool field_cost = !field->empty() && analytic.kind() == curve.kind();
             double cost = n.g;
             bool have_direction = n.moved;
             bool direction = n.reverse;
@@ -432,7 +437,7 @@ namespace trav::planners
                 {
                     const double piece_length = length / static_cast<double>(segments);
                     const auto samples = static_cast<std::size_t>(
-                        std::max(1.0, std::ceil(piece_length / field.integration_step - 1e-9)));
+                        std::max(1.0, std::ceil(piece_length / field->integration_step - 1e-9)));
                     double chords = 0.0;
                     double integral = 0.0;
                     curves::Pose2D previous = tail_scratch[i - 1];
@@ -451,7 +456,7 @@ namespace trav::planners
                             at = curves::PlanarCurveModel::pose(cost_probe);
                         }
                         chords += std::hypot(at.x - previous.x, at.y - previous.y);
-                        integral += curves::segmentIntegral(field, previous.x, previous.y, at.x, at.y);
+                        integral += curves::segmentIntegral(*field, previous.x, previous.y, at.x, at.y);
                         previous = at;
                     }
                     motion = chords > 0.0 ? integral * (piece_length / chords) : 0.0;
@@ -475,6 +480,29 @@ namespace trav::planners
 
         // ---- setup() ----
 
+        /// Takes the objective's field; null or malformed (a cell count that is not size_x x size_y) reads as
+        /// none.
+        void useField(std::shared_ptr<const curves::PlanarCostField> source_field)
+        {
+            const bool usable =
+                source_field != nullptr &&
+                (source_field->empty() || source_field->state_cost.size() == static_cast<std::size_t>(source_field->size_x) *
+                                                                                static_cast<std::size_t>(source_field->size_y));
+            field = usable ? std::move(source_field) : std::make_shared<const curves::PlanarCostField>();
+        }
+
+        /// Builds the 2D heuristic on `grid` (null: none), unless it is built on this very grid already.
+        void useObstacleGrid(std::shared_ptr<const curves::PlanarCostGrid> grid, unsigned downsample)
+        {
+            if (grid == nullptr)
+                grid = std::make_shared<const curves::PlanarCostGrid>();
+            if (grid == obstacle_grid && downsample == obstacle_downsample)
+                return;
+            obstacle.setGrid(*grid, downsample);
+            obstacle_grid = std::move(grid);
+            obstacle_downsample = downsample;
+        }
+
         /// The fast paths: the objective's cost field and the motion validator's sampling (PlanarCostField.h),
         /// and the curve-length table of the heuristic.
         void configureFastPaths(bool use_primitive_tables, bool use_curve_length_table)
@@ -483,10 +511,7 @@ namespace trav::planners
                 use_primitive_tables ? dynamic_cast<const curves::PlanarCostFieldSource *>(opt.get()) : nullptr;
             field_stale = false;
             field_from_source = field_source != nullptr;
-            field = field_source != nullptr ? field_source->planarCostField() : curves::PlanarCostField{};
-            if (!field.empty() &&
-                field.state_cost.size() != static_cast<std::size_t>(field.size_x) * static_cast<std::size_t>(field.size_y))
-                field = curves::PlanarCostField{};
+            useField(field_source != nullptr ? field_source->planarCostField() : nullptr);
             const auto *sampling = use_primitive_tables
                                        ? dynamic_cast<const curves::PlanarMotionSampling *>(si->getMotionValidator().get())
                                        : nullptr;
@@ -496,7 +521,7 @@ namespace trav::planners
 
             // The table serves the heuristic's curve term only on the field path (there it is min_state_cost x
             // the curve length).
-            if (use_curve_length_table && !field.empty())
+            if (use_curve_length_table && !field->empty())
                 curve_table.configure(curve, cell, bins);
             else
                 curve_table.reset();
@@ -561,7 +586,7 @@ namespace trav::planners
             detail::PrimitiveTables::Config table_config;
             table_config.kind = curve.kind();
             table_config.space_radius = curve.turningRadius();
-            table_config.cost_step = field.empty() ? 0.0 : field.integration_step;
+            table_config.cost_step = field->empty() ? 0.0 : field->integration_step;
             table_config.check_step = check_step;
             table_config.check_yaw_step = check_yaw_step;
             const bool use_tables = table_config.cost_step > 0.0 || table_config.check_step > 0.0;
@@ -631,29 +656,69 @@ namespace trav::planners
             heuristic_cells = obstacle_active ? obstacle.settledCount() : 0;
         }
 
+        /// A lower bound [m] of the space's distance() from node `n` to a plain goal state: the Euclidean
+        /// distance and, for Dubins / Reeds-Shepp curves, the turning radius times the heading change (a curve
+        /// of curvature <= 1 / r turns at most 1 / r per metre).
+        double plainGoalDistanceLowerBound(const Search &s, const Node &n) const
+        {
+            double lower = std::hypot(n.x - s.plain_goal_pose.x, n.y - s.plain_goal_pose.y);
+            if (curve.kind() != curves::CurveKind::Straight)
+            {
+                const double yaw = root_yaw[static_cast<std::size_t>(n.root)] + n.k * bin_size;
+                lower = std::max(lower, radius * std::abs(curves::wrapAngle(yaw - s.plain_goal_pose.yaw)) * (1.0 - 1e-9));
+            }
+            return lower;
+        }
+
         /// Checks node `idx` against the goal (offering it when it satisfies it) and tracks the closest node.
+        /// For a plain goal state the curve is solved only where the lower bound is within the threshold; the
+        /// closest node is then found after the search, and only if there is no exact solution
+        /// (closestToPlainGoal()): solving a curve for every expanded node was ~1/8 of a car query's time.
         bool reachesGoal(Search &s, int idx)
         {
             const Node &n = nodes[static_cast<std::size_t>(idx)];
             double distance = kInf;
             bool satisfied = false;
-            bool check = true;
             if (s.plain_goal != nullptr)
             {
-                const double euclidean = std::hypot(n.x - s.plain_goal_pose.x, n.y - s.plain_goal_pose.y);
-                check = euclidean <= s.plain_goal->getThreshold() || euclidean < s.approx_metric;
+                if (plainGoalDistanceLowerBound(s, n) <= s.plain_goal->getThreshold())
+                    satisfied = s.goal->isSatisfied(n.state, &distance);
             }
-            if (check)
-                satisfied = s.goal->isSatisfied(n.state, &distance);
-            const double metric = s.goal_region != nullptr ? distance : n.h;
-            if (metric < s.approx_metric)
+            else
             {
-                s.approx_metric = metric;
-                s.approx_node = idx;
+                satisfied = s.goal->isSatisfied(n.state, &distance);
+                const double metric = s.goal_region != nullptr ? distance : n.h;
+                if (metric < s.approx_metric)
+                {
+                    s.approx_metric = metric;
+                    s.approx_node = idx;
+                }
             }
             if (satisfied)
                 offer(idx, n.g, nullptr);
             return satisfied;
+        }
+
+        /// The expanded node closest to a plain goal state by the space's distance(), visiting the nodes in
+        /// the order of their lower bounds and stopping where the bound reaches the best distance.
+        void closestToPlainGoal(Search &s)
+        {
+            std::vector<std::pair<double, int>> candidates;
+            for (std::size_t i = 0; i < nodes.size(); ++i)
+                if (nodes[i].closed || i == 0)
+                    candidates.emplace_back(plainGoalDistanceLowerBound(s, nodes[i]), static_cast<int>(i));
+            std::sort(candidates.begin(), candidates.end());
+            for (const auto &[lower, idx] : candidates)
+            {
+                if (!(lower < s.approx_metric))
+                    break;
+                const double d = s.plain_goal->distanceGoal(nodes[static_cast<std::size_t>(idx)].state);
+                if (d < s.approx_metric)
+                {
+                    s.approx_metric = d;
+                    s.approx_node = idx;
+                }
+            }
         }
 
         /// The analytic expansion, every max(1, floor(d / spacing)) expansions (d the node's distance to the
@@ -703,7 +768,7 @@ namespace trav::planners
                 // most children are popped, and each then costs two heap operations.)
                 if (!si->isValid(s.scratch))
                     continue;
-                double c = !field.empty() && fast.hasCost(p) ? fast.cost(field, parent.x, parent.y, parent.k, p)
+                double c = !field->empty() && fast.hasCost(p) ? fast.cost(*field, parent.x, parent.y, parent.k, p)
                                                              : opt->motionCost(parent.state, s.scratch).value();
                 if (m.turn)
                     c *= s.non_straight;
@@ -762,7 +827,7 @@ namespace trav::planners
         }
 
         /// Adds the best connection (exact) or the closest node (approximate) to `pdef`.
-        ob::PlannerStatus publish(const Search &s, ob::ProblemDefinition &pdef, const std::string &name)
+        ob::PlannerStatus publish(Search &s, ob::ProblemDefinition &pdef, const std::string &name)
         {
             if (have_best)
             {
@@ -773,6 +838,8 @@ namespace trav::planners
                             heuristic_cells, curve_table.solvedCount(), curve_table.askedCount());
                 return ob::PlannerStatus::EXACT_SOLUTION;
             }
+            if (s.plain_goal != nullptr && !nodes.empty())
+                closestToPlainGoal(s);
             double difference = s.approx_metric;
             if (!std::isfinite(difference))
                 s.goal->isSatisfied(nodes[static_cast<std::size_t>(s.approx_node)].state, &difference);
@@ -1132,19 +1199,13 @@ namespace trav::planners
         im.radius = im.curve.kind() == curves::CurveKind::Straight ? turning_radius_ : im.curve.turningRadius();
 
         const auto *source = dynamic_cast<const curves::PlanarCostGridSource *>(im.opt.get());
-        curves::PlanarCostGrid grid;
-        if (source != nullptr && use_obstacle_heuristic_)
+        std::shared_ptr<const curves::PlanarCostGrid> grid;
+        if (source != nullptr && (use_obstacle_heuristic_ || !(cell_size_ > 0.0)))
             grid = source->planarCostGrid();
         if (cell_size_ > 0.0)
             im.cell = cell_size_;
-        else if (source != nullptr)
-        {
-            if (grid.empty() && !use_obstacle_heuristic_)
-                grid = source->planarCostGrid();
-            im.cell = grid.resolution > 0.0 ? grid.resolution : 0.0;
-        }
         else
-            im.cell = 0.0;
+            im.cell = grid != nullptr && grid->resolution > 0.0 ? grid->resolution : 0.0;
         if (!(im.cell > 0.0))
             im.cell = std::max(im.xmax - im.xmin, im.ymax - im.ymin) / 300.0;
 
@@ -1177,14 +1238,10 @@ namespace trav::planners
 
         im.grid_from_source = source != nullptr;
         im.grid_stale = false;
-        if (use_obstacle_heuristic_)
-        {
-            if (source == nullptr)
-                grid = sampledGrid(*si_, *im.opt, im.xmin, im.ymin, im.nx, im.ny, im.cell);
-            im.obstacle.setGrid(grid, obstacle_heuristic_downsample_);
-        }
-        else
-            im.obstacle.setGrid({});
+        if (use_obstacle_heuristic_ && source == nullptr)
+            grid = std::make_shared<const curves::PlanarCostGrid>(
+                sampledGrid(*si_, *im.opt, im.xmin, im.ymin, im.nx, im.ny, im.cell));
+        im.useObstacleGrid(use_obstacle_heuristic_ ? grid : nullptr, obstacle_heuristic_downsample_);
 
         im.configureFastPaths(use_primitive_tables_, use_curve_length_table_);
         im.configureAnalyticCurves(reverse_penalty_ > 1.0 || direction_change_penalty_ > 0.0);
@@ -1217,13 +1274,13 @@ namespace trav::planners
         if (im.grid_stale)
         {
             if (const auto *source = dynamic_cast<const curves::PlanarCostGridSource *>(im.opt.get()))
-                im.obstacle.setGrid(source->planarCostGrid(), obstacle_heuristic_downsample_);
+                im.useObstacleGrid(source->planarCostGrid(), obstacle_heuristic_downsample_);
             im.grid_stale = false;
         }
         if (im.field_stale)
         {
             if (const auto *source = dynamic_cast<const curves::PlanarCostFieldSource *>(im.opt.get()))
-                im.field = source->planarCostField();
+                im.useField(source->planarCostField());
             im.field_stale = false;
         }
 

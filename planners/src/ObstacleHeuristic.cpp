@@ -8,71 +8,6 @@ namespace trav::planners::detail
 {
     namespace
     {
-        // A 4-ary min-heap on f: shallower than a binary heap, and its four children share a cache line.
-        template <typename E>
-        void siftUp(std::vector<E> &heap, std::size_t i)
-        {
-            const E e = heap[i];
-            while (i > 0)
-            {
-                const std::size_t parent = (i - 1) / 4;
-                if (!(e.f < heap[parent].f))
-                    break;
-                heap[i] = heap[parent];
-                i = parent;
-            }
-            heap[i] = e;
-        }
-
-        template <typename E>
-        void siftDown(std::vector<E> &heap, std::size_t i)
-        {
-            const std::size_t n = heap.size();
-            const E e = heap[i];
-            while (true)
-            {
-                const std::size_t first = 4 * i + 1;
-                if (first >= n)
-                    break;
-                std::size_t best = first;
-                const std::size_t last = std::min(first + 4, n);
-                for (std::size_t c = first + 1; c < last; ++c)
-                    if (heap[c].f < heap[best].f)
-                        best = c;
-                if (!(heap[best].f < e.f))
-                    break;
-                heap[i] = heap[best];
-                i = best;
-            }
-            heap[i] = e;
-        }
-
-        template <typename E>
-        void pushHeap(std::vector<E> &heap, const E &e)
-        {
-            heap.push_back(e);
-            siftUp(heap, heap.size() - 1);
-        }
-
-        template <typename E>
-        E popHeap(std::vector<E> &heap)
-        {
-            const E top = heap.front();
-            heap.front() = heap.back();
-            heap.pop_back();
-            if (!heap.empty())
-                siftDown(heap, 0);
-            return top;
-        }
-
-        template <typename E>
-        void makeHeap(std::vector<E> &heap)
-        {
-            for (std::size_t i = heap.size() / 4 + 1; i-- > 0;)
-                if (i < heap.size())
-                    siftDown(heap, i);
-        }
-
         constexpr float kInfF = std::numeric_limits<float>::infinity();
         constexpr double kInf = std::numeric_limits<double>::infinity();
         constexpr double kSqrt2 = 1.41421356237309504880;
@@ -81,7 +16,7 @@ namespace trav::planners::detail
     void ObstacleHeuristic::setGrid(const curves::PlanarCostGrid &grid, unsigned downsample)
     {
         active_ = false;
-        heap_.clear();
+        open_.clear();
         const std::size_t expected = static_cast<std::size_t>(std::max(grid.size_x, 0)) *
                                      static_cast<std::size_t>(std::max(grid.size_y, 0));
         const int f = static_cast<int>(std::max(1U, downsample));
@@ -158,7 +93,7 @@ namespace trav::planners::detail
     bool ObstacleHeuristic::reset(double goal_x, double goal_y, double toward_x, double toward_y)
     {
         active_ = false;
-        heap_.clear();
+        open_.clear();
         settled_ = 0;
         if (empty())
             return false;
@@ -173,7 +108,7 @@ namespace trav::planners::detail
         target_x_ = cx_[static_cast<std::size_t>(toward)];
         target_y_ = cy_[static_cast<std::size_t>(toward)];
         g_[static_cast<std::size_t>(goal_cell_)] = 0.0F;
-        heap_.push_back({aim(goal_cell_), goal_cell_});
+        open_.push(aim(goal_cell_), goal_cell_);
         active_ = true;
         return true;
     }
@@ -191,13 +126,12 @@ namespace trav::planners::detail
     {
         target_x_ = cx_[static_cast<std::size_t>(cell)];
         target_y_ = cy_[static_cast<std::size_t>(cell)];
-        // Drop entries of settled cells and rebuild with the new aim.
-        std::size_t kept = 0;
-        for (const Entry &e : heap_)
-            if (closed_[static_cast<std::size_t>(e.cell)] == 0)
-                heap_[kept++] = {g_[static_cast<std::size_t>(e.cell)] + aim(e.cell), e.cell};
-        heap_.resize(kept);
-        makeHeap(heap_);
+        // Drop entries of settled cells and queue the others again with the new aim (their keys may fall).
+        retarget_scratch_.clear();
+        open_.drainInto(retarget_scratch_);
+        for (const MonotoneQueue::Entry &e : retarget_scratch_)
+            if (closed_[static_cast<std::size_t>(e.value)] == 0)
+                open_.push(g_[static_cast<std::size_t>(e.value)] + aim(e.value), e.value);
     }
 
     bool ObstacleHeuristic::expandUntilSettled(int target, const ompl::base::PlannerTerminationCondition *ptc)
@@ -206,11 +140,11 @@ namespace trav::planners::detail
         float *const g = g_.data();
         const float *const cost = cost_.data();
         std::uint8_t *const closed = closed_.data();
-        while (!heap_.empty())
+        while (!open_.empty())
         {
             if (ptc != nullptr && (++pops & 4095U) == 0 && (*ptc)())
                 return false;
-            const int cell = popHeap(heap_).cell;
+            const int cell = open_.pop().value;
             if (closed[cell] != 0)
                 continue;
             closed[cell] = 1;
@@ -227,7 +161,7 @@ namespace trav::planners::detail
                 if (candidate < g[n])
                 {
                     g[n] = candidate;
-                    pushHeap(heap_, Entry{candidate + aim(n), n});
+                    open_.push(candidate + aim(n), n);
                 }
             }
             if (cell == target)
@@ -248,7 +182,7 @@ namespace trav::planners::detail
             return 0.0;  // inconsistent grid: the state is valid, its cell says blocked; stay admissible
         if (closed_[ci] == 0)
         {
-            if (heap_.empty())
+            if (open_.empty())
                 return kInf;  // the goal's component is fully settled and does not contain the cell
             if (cx_[ci] != target_x_ || cy_[ci] != target_y_)
                 retarget(cell);

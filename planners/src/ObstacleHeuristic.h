@@ -4,6 +4,8 @@
 /// PlanarCostGrid that runs lazily, only as far as the queried cells need (the "obstacle heuristic" of
 /// Dolgov et al. 2008 and of nav2's Smac Hybrid-A*, made cost-aware).
 
+#include "MonotoneQueue.h"
+
 #include "trav/curves/PlanarCostGrid.h"
 
 #include <ompl/base/PlannerTerminationCondition.h>
@@ -65,14 +67,9 @@ namespace trav::planners::detail
         }
 
     private:
-        // Entries carry their f (g + aim) only: the first time a cell is popped its g_ is final, and
+        // Queue entries are (f = g + aim, padded cell): the first time a cell is popped its g_ is final, and
         // retarget() recomputes f from g_. The working grid has a one-cell blocked border, so neighbour
         // loops need no bounds checks.
-        struct Entry
-        {
-            float f;
-            int cell;  // index into the padded grid
-        };
 
         int cellOf(double x, double y) const;  // padded index, or -1 outside the grid
         float aim(int cell) const;
@@ -100,7 +97,8 @@ namespace trav::planners::detail
         int target_y_ = 0;
         std::vector<float> g_;
         std::vector<std::uint8_t> closed_;
-        std::vector<Entry> heap_;
+        MonotoneQueue open_;
+        std::vector<MonotoneQueue::Entry> retarget_scratch_;
         std::size_t settled_ = 0;
     };
 }  // namespace trav::planners::detail

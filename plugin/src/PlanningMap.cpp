@@ -81,7 +81,39 @@ namespace trav::plugin
         return chord_length > 0.0 ? integral * (curve_length / chord_length) : 0.0;
     }
 
-    curves::PlanarCostGrid PlanningMap::planarCostGrid() const
+    std::shared_ptr<const curves::PlanarCostGrid> PlanningMap::planarCostGrid() const
+    {
+        std::call_once(grid_once_, [this] { grid_ = std::make_shared<const curves::PlanarCostGrid>(computePlanarCostGrid()); });
+        return grid_;
+    }
+
+    std::shared_ptr<const curves::PlanarCostField> PlanningMap::planarCostField() const
+    {
+        std::call_once(field_once_,
+                       [this] { field_ = std::make_shared<const curves::PlanarCostField>(computePlanarCostField()); });
+        return field_;
+    }
+
+    curves::PlanarCostField PlanningMap::computePlanarCostField() const
+    {
+        const GridGeometry &g = geometry();
+        curves::PlanarCostField field;
+        field.resolution = g.resolution();
+        field.origin_x = g.origin().x();
+        field.origin_y = g.origin().y();
+        field.size_x = g.sizeX();
+        field.size_y = g.sizeY();
+        field.state_cost.resize(g.cellCount());
+        for (int y = 0; y < g.sizeY(); ++y)
+            for (int x = 0; x < g.sizeX(); ++x)
+                field.state_cost[g.linearIndex({x, y})] = state_cost_(x, y);
+        field.outside_cost = outside_cost_;
+        field.integration_step = integration_step_;
+        field.min_state_cost = min_state_cost_;
+        return field;
+    }
+
+    curves::PlanarCostGrid PlanningMap::computePlanarCostGrid() const
     {
         const GridGeometry &g = geometry();
         curves::PlanarCostGrid grid;

@@ -50,31 +50,14 @@ namespace trav::plugin
         return ob::Cost(context_->map().minStateCost() * curve_model_.length(s1, s2));
     }
 
-    curves::PlanarCostGrid TraversabilityObjective::planarCostGrid() const
+    std::shared_ptr<const curves::PlanarCostGrid> TraversabilityObjective::planarCostGrid() const
     {
         return context_->map().planarCostGrid();
     }
 
-    curves::PlanarCostField TraversabilityObjective::planarCostField() const
+    std::shared_ptr<const curves::PlanarCostField> TraversabilityObjective::planarCostField() const
     {
-        const PlanningMap &map = context_->map();
-        const GridGeometry &g = map.geometry();
-        curves::PlanarCostField field;
-        field.resolution = g.resolution();
-        field.origin_x = g.origin().x();
-        field.origin_y = g.origin().y();
-        field.size_x = g.sizeX();
-        field.size_y = g.sizeY();
-        field.state_cost.resize(static_cast<std::size_t>(g.sizeX()) * static_cast<std::size_t>(g.sizeY()));
-        const FloatLayer &cost = map.stateCostLayer();
-        for (int y = 0; y < g.sizeY(); ++y)
-            for (int x = 0; x < g.sizeX(); ++x)
-                field.state_cost[static_cast<std::size_t>(y) * static_cast<std::size_t>(g.sizeX()) +
-                                 static_cast<std::size_t>(x)] = cost(x, y);
-        field.outside_cost = map.stateCostAt({g.origin().x() - g.resolution(), g.origin().y() - g.resolution()});
-        field.integration_step = map.integrationStep();
-        field.min_state_cost = map.minStateCost();
-        return field;
+        return context_->map().planarCostField();
     }
 
     ob::Cost TraversabilityObjective::costToGoLowerBound(const ob::State *state, const ob::Goal *goal) const

@@ -13,12 +13,14 @@
 
 #include <algorithm>
 #include <chrono>
-#include <iostream>
 #include <cmath>
+#include <iostream>
+#include <limits>
 #include <map>
 #include <random>
 #include <string>
 #include <thread>
+#include <vector>
 
 namespace trav::planners::test
 {
@@ -271,6 +273,53 @@ namespace trav::planners::test
         const curves::Pose2D end = curves::PlanarCurveModel::pose(r.path->getStates().back());
         EXPECT_LT(std::hypot(end.x - 9.0, end.y - 9.0), 4.0);
         EXPECT_LT(r.seconds, 10.0);
+    }
+
+    TEST(HybridAStar, AnApproximateSolutionEndsAtTheExpandedNodeClosestToTheGoal)
+    {
+        // A boxed-in goal (SE2) and a forward-only car that would have to reverse (Dubins): the approximate
+        // path must end where the space's distance() to the goal is smallest among the expanded nodes (those
+        // with children in the planner data are a subset of them), and report that distance.
+        auto boxed = std::make_shared<GridMap>(12.0, 12.0, 0.25);
+        boxed->block(7.0, 7.0, 11.0, 7.5);
+        boxed->block(7.0, 10.5, 11.0, 11.0);
+        boxed->block(7.0, 7.0, 7.5, 11.0);
+        boxed->block(10.5, 7.0, 11.0, 11.0);
+        auto corridor = std::make_shared<GridMap>(30.0, 20.0, 0.2);
+        corridor->block(12.0, 7.0, 24.0, 9.0);
+        corridor->block(12.0, 11.0, 24.0, 13.0);
+        corridor->block(22.0, 7.0, 24.0, 13.0);
+        struct Case
+        {
+            Space space;
+            std::shared_ptr<GridMap> map;
+            double radius;
+            double start[3];
+            double goal[3];
+        };
+        const Case cases[] = {{Space::SE2, boxed, 1.5, {2.0, 2.0, 0.0}, {9.0, 9.0, 0.0}},
+                              {Space::Dubins, corridor, 3.0, {20.0, 10.0, 0.0}, {4.0, 4.0, M_PI}}};
+        for (const Case &c : cases)
+        {
+            const World w = makeWorld(c.space, c.map, c.radius);
+            auto planner = makePlanner(w);
+            planner->setHeadingBins(36);
+            auto pdef = makeProblem(w, c.start[0], c.start[1], c.start[2], c.goal[0], c.goal[1], c.goal[2]);
+            const Result r = run(w, planner, pdef, 5.0);
+            ASSERT_EQ(r.status, ob::PlannerStatus::APPROXIMATE_SOLUTION);
+            ASSERT_TRUE(r.path);
+            const ob::State *goal = pdef->getGoal()->as<ob::GoalState>()->getState();
+            const double reported = pdef->getSolutionDifference();
+            EXPECT_NEAR(reported, w.si->distance(r.path->getStates().back(), goal), 1e-9);
+            ob::PlannerData data(w.si);
+            planner->getPlannerData(data);
+            double closest_parent = std::numeric_limits<double>::infinity();
+            std::vector<unsigned int> children;
+            for (unsigned int v = 0; v < data.numVertices(); ++v)
+                if (data.getEdges(v, children) > 0)
+                    closest_parent = std::min(closest_parent, w.si->distance(data.getVertex(v).getState(), goal));
+            EXPECT_LE(reported, closest_parent + 1e-9);
+        }
     }
 
     TEST(HybridAStar, ClearThenSolveRepeatsTheResult)

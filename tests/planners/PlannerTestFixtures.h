@@ -163,19 +163,24 @@ namespace trav::planners::test
         {
             return ob::Cost(min_cost_ * curve_.length(s1, s2));
         }
-        curves::PlanarCostGrid planarCostGrid() const override
+        std::shared_ptr<const curves::PlanarCostGrid> planarCostGrid() const override
         {
-            curves::PlanarCostGrid grid;
+            auto grid = std::make_shared<curves::PlanarCostGrid>();
+            fillGrid(*grid);
+            return grid;  // a new object each call (allowed: a planner then rebuilds what it derived from it)
+        }
+
+    private:
+        void fillGrid(curves::PlanarCostGrid &grid) const
+        {
             grid.resolution = map_->resolution;
             grid.size_x = map_->size_x;
             grid.size_y = map_->size_y;
             grid.min_state_cost.resize(map_->cost.size());
             for (std::size_t i = 0; i < map_->cost.size(); ++i)
                 grid.min_state_cost[i] = map_->occupied[i] != 0 ? curves::PlanarCostGrid::blocked() : map_->cost[i];
-            return grid;
         }
 
-    private:
         std::shared_ptr<const GridMap> map_;
         curves::PlanarCurveModel curve_;
         double min_cost_ = 1.0;

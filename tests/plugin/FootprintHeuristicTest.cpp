@@ -50,7 +50,7 @@ namespace trav::plugin
         /// The erosion used before: blocked within referenceDepth() - a cell diagonal (centre distances).
         curves::PlanarCostGrid formerGrid(const PlanningMap &m)
         {
-            curves::PlanarCostGrid grid = m.planarCostGrid();
+            curves::PlanarCostGrid grid = *m.planarCostGrid();
             const double within = m.options().footprint.referenceDepth() - std::sqrt(2.0) * m.geometry().resolution();
             for (int y = 0; y < grid.size_y; ++y)
                 for (int x = 0; x < grid.size_x; ++x)
@@ -71,7 +71,8 @@ namespace trav::plugin
         public:
             GridOverrideObjective(const ob::SpaceInformationPtr &si, std::shared_ptr<TraversabilityObjective> inner,
                                   curves::PlanarCostGrid grid)
-              : ob::OptimizationObjective(si), inner_(std::move(inner)), grid_(std::move(grid))
+              : ob::OptimizationObjective(si), inner_(std::move(inner)),
+                grid_(std::make_shared<const curves::PlanarCostGrid>(std::move(grid)))
             {
             }
             ob::Cost stateCost(const ob::State *s) const override
@@ -86,18 +87,18 @@ namespace trav::plugin
             {
                 return inner_->motionCostHeuristic(a, b);
             }
-            curves::PlanarCostGrid planarCostGrid() const override
+            std::shared_ptr<const curves::PlanarCostGrid> planarCostGrid() const override
             {
                 return grid_;
             }
-            curves::PlanarCostField planarCostField() const override
+            std::shared_ptr<const curves::PlanarCostField> planarCostField() const override
             {
                 return inner_->planarCostField();
             }
 
         private:
             std::shared_ptr<TraversabilityObjective> inner_;
-            curves::PlanarCostGrid grid_;
+            std::shared_ptr<const curves::PlanarCostGrid> grid_;
         };
 
         void admissible(planners::HybridAStar &planner)
@@ -125,7 +126,7 @@ namespace trav::plugin
                 options.unknown_policy = policy;
                 auto planning = makeTraversabilityPlanning(layer, options);
                 const PlanningMap &m = planning.context->map();
-                const curves::PlanarCostGrid grid = m.planarCostGrid();
+                const curves::PlanarCostGrid &grid = *m.planarCostGrid();
                 std::uniform_real_distribution<double> pos(-0.5, 16.5);
                 std::uniform_real_distribution<double> yaw(-M_PI, M_PI);
                 std::size_t valid = 0, blocked_cells = 0, former_blocked = 0;
@@ -185,7 +186,7 @@ namespace trav::plugin
                             return p;
                     }
                 };
-                const curves::PlanarCostGrid grid = planning.objective->planarCostGrid();
+                const curves::PlanarCostGrid &grid = *planning.objective->planarCostGrid();
                 for (int q = 0; q < 4; ++q)
                 {
                     const curves::Pose2D a = randomValid(), b = randomValid();
@@ -248,7 +249,7 @@ namespace trav::plugin
                 og::SimpleSetup &ss = *planning.setup;
                 const PlanningMap &m = planning.context->map();
                 auto objective = std::make_shared<GridOverrideObjective>(
-                    ss.getSpaceInformation(), planning.objective, variant == 0 ? formerGrid(m) : m.planarCostGrid());
+                    ss.getSpaceInformation(), planning.objective, variant == 0 ? formerGrid(m) : *m.planarCostGrid());
                 ss.setOptimizationObjective(objective);
                 ss.setStartAndGoalStates(test::se2State(ss.getStateSpace(), 12.0, 20.0, 0.0),
                                          test::se2State(ss.getStateSpace(), 28.0, 20.0, 0.0));

@@ -140,10 +140,14 @@ namespace trav::plugin
         EXPECT_NEAR(f.planning.objective->motionCost(a.get(), b.get()).value(), 9.0 + 5.0, 1e-9);
         EXPECT_NEAR(f.planning.objective->stateCost(se2State(f.space(), 5.25, 3.0, 0.0).get()).value(), 5.0, 1e-9);
         // The planar cost grid keeps the state cost where states may be, +inf right on obstacles.
-        const auto grid = f.planning.objective->planarCostGrid();
+        const curves::PlanarCostGrid &grid = *f.planning.objective->planarCostGrid();
         EXPECT_EQ(grid.size_x, 40);
         EXPECT_FLOAT_EQ(grid.min_state_cost[static_cast<std::size_t>(3 * 40 + 2)], 1.0F);
         EXPECT_TRUE(std::isinf(grid.min_state_cost[static_cast<std::size_t>(3 * 40 + 10)]));
+        // The same objects for as long as the pinned map is the same (planners keep what they derive).
+        EXPECT_EQ(f.planning.objective->planarCostGrid(), f.planning.objective->planarCostGrid());
+        EXPECT_EQ(f.planning.objective->planarCostField(), f.planning.objective->planarCostField());
+        EXPECT_EQ(f.planning.objective->planarCostField()->state_cost.size(), grid.min_state_cost.size());
     }
 
     TEST(Objective, LongDubinsMotionsAreIntegratedAlongTheWholeCurve)

@@ -74,7 +74,7 @@ namespace trav::plugin
                 si = planning.setup->getSpaceInformation();
                 const double step = std::sqrt(2.0) * 0.2 * (1.0 + 1e-4);
                 prims.build(step, kRadius, 2, kBins, space == SpaceType::ReedsShepp);
-                field = planning.objective->planarCostField();
+                field = *planning.objective->planarCostField();
                 pd::PrimitiveTables::Config config;
                 const curves::PlanarCurveModel model(si->getStateSpace());
                 config.kind = model.kind();

@@ -15,6 +15,7 @@
 #include "trav/curves/SegmentIntegral.h"
 
 #include <cstddef>
+#include <memory>
 #include <vector>
 
 namespace trav::curves
@@ -63,8 +64,9 @@ namespace trav::curves
     {
     public:
         virtual ~PlanarCostFieldSource() = default;
-        /// \brief The field; an empty one means "not available" (planners then use motionCost()).
-        virtual PlanarCostField planarCostField() const = 0;
+        /// \brief The field, never null; an empty one means "not available" (planners then use motionCost()). The
+        /// same object for as long as the costs do not change (PlanarCostGridSource::planarCostGrid() says why).
+        virtual std::shared_ptr<const PlanarCostField> planarCostField() const = 0;
     };
 
     /// \brief Implemented by motion validators (next to ompl::base::MotionValidator) whose checkMotion(a, b)

@@ -9,6 +9,7 @@
 
 #include <cstddef>
 #include <limits>
+#include <memory>
 #include <vector>
 
 namespace trav::curves
@@ -42,7 +43,11 @@ namespace trav::curves
     {
     public:
         virtual ~PlanarCostGridSource() = default;
-        /// \brief The objective's cost grid; called by planners in setup(), again after clear().
-        virtual PlanarCostGrid planarCostGrid() const = 0;
+        /// \brief The objective's cost grid, never null (an empty grid: none available); called by planners in
+        /// setup(), again after clear(). An implementation returns the same object for as long as its costs do
+        /// not change, so that a planner may keep what it derived from the grid while the pointer is the same
+        /// (Hybrid-A*'s 2D heuristic does: rebuilding it for every query of an unchanged map was ~1/4 of a
+        /// car query's time).
+        virtual std::shared_ptr<const PlanarCostGrid> planarCostGrid() const = 0;
     };
 }  // namespace trav::curves

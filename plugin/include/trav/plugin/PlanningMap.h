@@ -4,12 +4,14 @@
 /// cells, their distance transform, and the footprint checks built on them.
 
 #include "trav/core/TraversabilityMap.h"
+#include "trav/curves/PlanarCostField.h"
 #include "trav/curves/PlanarCostGrid.h"
 #include "trav/curves/PlanarCurve.h"
 #include "trav/plugin/CostLayer.h"
 #include "trav/plugin/PlanningOptions.h"
 
 #include <memory>
+#include <mutex>
 #include <string>
 #include <vector>
 
@@ -84,8 +86,13 @@ namespace trav::plugin
         /// centre is below rho + (1/2 - 1/sqrt(2)) x resolution, and, where the world off the map is blocked
         /// (UnknownPolicy::Forbid), when its centre is closer than rho - resolution / 2 to the map's edge
         /// (the proof is in the implementation). Sound: no valid pose has its reference point in a blocked
-        /// cell, so the grid's connectivity never hides a reachable goal.
-        curves::PlanarCostGrid planarCostGrid() const;
+        /// cell, so the grid's connectivity never hides a reachable goal. Computed on the first call, then the
+        /// same object (thread-safe).
+        std::shared_ptr<const curves::PlanarCostGrid> planarCostGrid() const;
+        /// \brief The state-cost field of the cost model (curves::PlanarCostFieldSource's contract): the per-cell
+        /// state cost [1/m], the off-map cost, the integration step [m]. Computed on the first call, then the
+        /// same object (thread-safe).
+        std::shared_ptr<const curves::PlanarCostField> planarCostField() const;
         /// @}
 
         /// \name Validity
@@ -113,6 +120,8 @@ namespace trav::plugin
 
     private:
         bool cellBlocked(const CellIndex &cell) const;
+        curves::PlanarCostGrid computePlanarCostGrid() const;
+        curves::PlanarCostField computePlanarCostField() const;
 
         std::shared_ptr<const MapSnapshot> snapshot_;
         PlanningOptions options_;
@@ -126,5 +135,10 @@ namespace trav::plugin
         double integration_step_ = 0.05;
         double check_step_ = 0.1;
         bool off_map_blocked_ = true;
+        // Derived on first use (planners that need them), then shared: the map itself never changes.
+        mutable std::once_flag grid_once_;
+        mutable std::shared_ptr<const curves::PlanarCostGrid> grid_;
+        mutable std::once_flag field_once_;
+        mutable std::shared_ptr<const curves::PlanarCostField> field_;
     };
 }  // namespace trav::plugin

@@ -40,8 +40,8 @@ namespace trav::plugin
         ompl::base::Cost stateCost(const ompl::base::State *s) const override;
         ompl::base::Cost motionCost(const ompl::base::State *s1, const ompl::base::State *s2) const override;
         ompl::base::Cost motionCostHeuristic(const ompl::base::State *s1, const ompl::base::State *s2) const override;
-        curves::PlanarCostGrid planarCostGrid() const override;
-        curves::PlanarCostField planarCostField() const override;
+        std::shared_ptr<const curves::PlanarCostGrid> planarCostGrid() const override;
+        std::shared_ptr<const curves::PlanarCostField> planarCostField() const override;
 
         /// \brief Lower bound of the cost from `state` to `goal`: see the class comment.
         ompl::base::Cost costToGoLowerBound(const ompl::base::State *state, const ompl::base::Goal *goal) const;
