@@ -66,7 +66,8 @@ namespace trav::planners::detail
             --size_;
             return top;
         }
-        /// \brief Every entry, in no order (for rebuilding with other keys: take them, clear(), push again).
+        /// \brief Moves every entry, in no order, to the end of `out` and empties the queue (to queue them again
+        /// with other keys through rebuild()).
         void drainInto(std::vector<Entry> &out)
         {
             for (std::vector<Entry> &bucket : buckets_)
@@ -76,6 +77,21 @@ namespace trav::planners::detail
             }
             size_ = 0;
             last_ = 0;
+        }
+        /// \brief Replaces the content with `entries` (any keys >= 0), spread over the buckets relative to their
+        /// smallest key, so that the next pops do not redistribute all of them at once.
+        void rebuild(const std::vector<Entry> &entries)
+        {
+            clear();
+            if (entries.empty())
+                return;
+            std::uint32_t smallest = bitsOf(entries.front().key);
+            for (const Entry &e : entries)
+                smallest = std::min(smallest, bitsOf(e.key));
+            last_ = smallest;
+            for (const Entry &e : entries)
+                buckets_[bucketOf(bitsOf(e.key))].push_back(e);
+            size_ = entries.size();
         }
 
     private:

@@ -129,9 +129,12 @@ namespace trav::planners::detail
         // Drop entries of settled cells and queue the others again with the new aim (their keys may fall).
         retarget_scratch_.clear();
         open_.drainInto(retarget_scratch_);
+        std::size_t kept = 0;
         for (const MonotoneQueue::Entry &e : retarget_scratch_)
             if (closed_[static_cast<std::size_t>(e.value)] == 0)
-                open_.push(g_[static_cast<std::size_t>(e.value)] + aim(e.value), e.value);
+                retarget_scratch_[kept++] = {g_[static_cast<std::size_t>(e.value)] + aim(e.value), e.value};
+        retarget_scratch_.resize(kept);
+        open_.rebuild(retarget_scratch_);
     }
 
     bool ObstacleHeuristic::expandUntilSettled(int target, const ompl::base::PlannerTerminationCondition *ptc)

@@ -61,7 +61,7 @@ namespace trav::planners::test
         EXPECT_TRUE(queue.empty());
     }
 
-    TEST(MonotoneQueue, DrainingAndRequeueingAcceptsLowerKeys)
+    TEST(MonotoneQueue, ARebuildTakesLowerKeys)
     {
         detail::MonotoneQueue queue;
         for (int i = 0; i < 100; ++i)
@@ -71,10 +71,17 @@ namespace trav::planners::test
         queue.drainInto(entries);
         EXPECT_TRUE(queue.empty());
         ASSERT_EQ(entries.size(), 99U);
-        for (const detail::MonotoneQueue::Entry &e : entries)
-            queue.push(static_cast<float>(100 - e.value), e.value);  // reversed, and below the old keys
-        for (int expected = 99; expected >= 1; --expected)
+        for (detail::MonotoneQueue::Entry &e : entries)
+            e.key = static_cast<float>(100 - e.value);  // reversed, and below the old keys
+        queue.rebuild(entries);
+        EXPECT_EQ(queue.size(), 99U);
+        for (int expected = 99; expected >= 50; --expected)
             EXPECT_EQ(queue.pop().value, expected);
+        queue.push(150.0F, 1000);  // after every other key (99 the largest)
+        EXPECT_EQ(queue.pop().value, 49);
+        for (int expected = 48; expected >= 1; --expected)
+            EXPECT_EQ(queue.pop().value, expected);
+        EXPECT_EQ(queue.pop().value, 1000);
         EXPECT_TRUE(queue.empty());
     }
 }  // namespace trav::planners::test
