@@ -130,8 +130,8 @@ namespace trav::drive::detail
             fields.rejectUnknownKeys({"folder", "traversable", "non_traversable", "names"});
             PointLabelSpec labels;
             labels.folder = fields.requireString("folder");
-            labels.traversable = fields.requireIdList("traversable");
-            labels.non_traversable = fields.requireIdList("non_traversable");
+            labels.traversable = requireIdList(fields, "traversable");
+            labels.non_traversable = requireIdList(fields, "non_traversable");
             labels.names = readClassNames(fields);
             return labels;
         }

@@ -66,7 +66,7 @@ namespace trav::io
             const detail::YamlFields top(document, yaml_path);
             if (!top.has("trav"))
                 top.fail("trav", "missing (a recorded map needs a 'trav:' block)");
-            const detail::YamlFields trav(top.node("trav"), yaml_path, "trav.");
+            const detail::YamlFields trav = top.requireMapping("trav");
             const std::string format = trav.requireString("format");
             if (format != kRecordedMapFormat)
                 trav.fail("format",

@@ -1,5 +1,6 @@
 #include "trav/learning/TrainingConfig.h"
 
+#include "../common/YamlFields.h"
 #include "../common/YamlFile.h"
 
 #include "trav/core/Error.h"
@@ -8,7 +9,6 @@
 #include <yaml-cpp/yaml.h>
 
 #include <cmath>
-#include <set>
 #include <sstream>
 
 namespace trav::learning
@@ -27,52 +27,6 @@ namespace trav::learning
         {
             return std::isfinite(v) && v >= lo && v <= hi;
         }
-
-        /// Reads the fields of one YAML section, rejecting unknown ones.
-        class Section
-        {
-        public:
-            Section(const YAML::Node &node, std::string name, std::string file)
-                : node_(node), name_(std::move(name)), file_(std::move(file))
-            {
-                if (node_ && !node_.IsMap())
-                    throw InputError(file_ + ": '" + name_ + "' must be a map");
-            }
-
-            template <typename T>
-            void read(const char *key, T &value)
-            {
-                seen_.insert(key);
-                if (!node_ || !node_[key])
-                    return;
-                try
-                {
-                    value = node_[key].as<T>();
-                }
-                catch (const YAML::Exception &)
-                {
-                    throw InputError(file_ + ": " + name_ + "." + key + ": wrong value");
-                }
-            }
-
-            void rejectUnknown() const
-            {
-                if (!node_)
-                    return;
-                for (const auto &entry : node_)
-                {
-                    const auto key = entry.first.as<std::string>();
-                    if (!seen_.count(key))
-                        throw InputError(file_ + ": unknown field '" + name_ + "." + key + "'");
-                }
-            }
-
-        private:
-            YAML::Node node_;
-            std::string name_;
-            std::string file_;
-            std::set<std::string> seen_;
-        };
     }  // namespace
 
     std::string LossConfig::validate() const
@@ -201,20 +155,12 @@ namespace trav::learning
 
     TrainingConfig loadTrainingConfig(const std::string &path)
     {
-        const YAML::Node root = yaml_file::load(path, path + " (training config)");
-        if (!root.IsMap())
-            throw InputError(path + ": a training config must be a YAML map");
-        for (const auto &entry : root)
-        {
-            const auto key = entry.first.as<std::string>();
-            if (key != "network" && key != "loss" && key != "augmentation" && key != "baseline" &&
-                key != "training")
-                throw InputError(path + ": unknown section '" + key +
-                                 "' (sections: network, loss, augmentation, baseline, training)");
-        }
+        // Sections are optional (absent: the defaults); every field a section gives must be one it reads.
+        const yaml_file::YamlFields document(yaml_file::load(path, path + " (training config)"), path);
+        document.rejectUnknownKeys({"network", "loss", "augmentation", "baseline", "training"});
         TrainingConfig c;
         {
-            Section s(root["network"], "network", path);
+            const yaml_file::YamlFields s = document.optionalMapping("network");
             std::string backbone = toString(c.network.backbone), channels = toString(c.network.channels);
             s.read("backbone", backbone);
             s.read("input_channels", channels);
@@ -225,10 +171,10 @@ namespace trav::learning
             s.read("bev_rows", c.network.bev_rows);
             s.read("bev_cols", c.network.bev_cols);
             s.read("resolution", c.network.resolution);
-            s.rejectUnknown();
+            s.rejectUnread();
         }
         {
-            Section s(root["loss"], "loss", path);
+            const yaml_file::YamlFields s = document.optionalMapping("loss");
             s.read("tau", c.loss.tau);
             s.read("sigma", c.loss.sigma);
             s.read("negative_prototypes", c.loss.negative_prototypes);
@@ -243,27 +189,27 @@ namespace trav::learning
             s.read("use_cluster", c.loss.use_cluster);
             s.read("use_unlabel", c.loss.use_unlabel);
             s.read("colour_invariance", c.loss.colour_invariance);
-            s.rejectUnknown();
+            s.rejectUnread();
         }
         {
-            Section s(root["augmentation"], "augmentation", path);
+            const yaml_file::YamlFields s = document.optionalMapping("augmentation");
             s.read("flips", c.augmentation.flips);
             s.read("rotations", c.augmentation.rotations);
             s.read("brightness", c.augmentation.brightness);
             s.read("contrast", c.augmentation.contrast);
             s.read("colour_dropout", c.augmentation.colour_dropout);
-            s.rejectUnknown();
+            s.rejectUnread();
         }
         {
-            Section s(root["baseline"], "baseline", path);
+            const yaml_file::YamlFields s = document.optionalMapping("baseline");
             s.read("region_size", c.baseline.region_size);
             s.read("region_ruler", c.baseline.region_ruler);
             s.read("region_iterations", c.baseline.region_iterations);
             s.read("error_samples_per_frame", c.baseline.error_samples_per_frame);
-            s.rejectUnknown();
+            s.rejectUnread();
         }
         {
-            Section s(root["training"], "training", path);
+            const yaml_file::YamlFields s = document.optionalMapping("training");
             std::string method = toString(c.method);
             s.read("method", method);
             c.method = parseTrainingMethod(method, path + ": training.method");
@@ -280,7 +226,7 @@ namespace trav::learning
             s.read("max_steps_per_epoch", c.max_steps_per_epoch);
             s.read("checkpoint_every_epochs", c.checkpoint_every_epochs);
             s.read("threads", c.threads);
-            s.rejectUnknown();
+            s.rejectUnread();
         }
         throwIfInvalid(c, path);
         return c;

@@ -62,19 +62,19 @@ namespace trav::drive
     TEST(DriveErrors, FormatMustBeExact)
     {
         expectYamlError("format: trav-drive/1", "format: trav-drive/2", {"format", "trav-drive/1", "trav-drive/2"});
-        expectYamlError("format: trav-drive/1\n", "", {"format: missing"});
+        expectYamlError("format: trav-drive/1\n", "", {"field 'format': missing"});
     }
 
     TEST(DriveErrors, MissingFieldsAreNamed)
     {
-        expectYamlError("  track_width: 1.5\n", "", {"vehicle.track_width: missing"});
-        expectYamlError("name: small\n", "", {"name: missing"});
+        expectYamlError("  track_width: 1.5\n", "", {"field 'vehicle.track_width': missing"});
+        expectYamlError("name: small\n", "", {"field 'name': missing"});
         expectYamlError("vehicle:\n", "vehicle_:\n", {"vehicle_", "unknown field"});
-        expectYamlError("    height: 6\n", "", {"cameras[0].height: missing"});
+        expectYamlError("    height: 6\n", "", {"field 'cameras[0].height': missing"});
         expectYamlError("  T_vehicle_lidar: [1, 0, 0, 0.5,  0, 1, 0, 0,  0, 0, 1, 1.8,  0, 0, 0, 1]\n", "",
-                        {"lidar.T_vehicle_lidar: missing"});
-        expectYamlError("poses: poses.csv\n", "", {"poses: missing"});
-        expectYamlError("  traversable: [1, 3]\n", "", {"point_labels.traversable: missing"});
+                        {"field 'lidar.T_vehicle_lidar': missing"});
+        expectYamlError("poses: poses.csv\n", "", {"field 'poses': missing"});
+        expectYamlError("  traversable: [1, 3]\n", "", {"field 'point_labels.traversable': missing"});
     }
 
     TEST(DriveErrors, WrongTypesAreNamed)

@@ -288,8 +288,28 @@ namespace trav::learning
         EXPECT_EQ(loadTrainingConfig(file).method, TrainingMethod::SchmidAutoencoder);
         std::ofstream(file) << "training: {method: sam}\n";
         EXPECT_THROW(loadTrainingConfig(file), InputError);
-        std::ofstream(file) << "baseline: {region_sise: 3.0}\n";
-        EXPECT_THROW(loadTrainingConfig(file), InputError);
+        // Messages name the file and the field's path (src/common/YamlFields.h, the reader io and drive use).
+        const auto message_of = [&file](const std::string &text) {
+            std::ofstream(file) << text;
+            try
+            {
+                loadTrainingConfig(file);
+            }
+            catch (const InputError &e)
+            {
+                return std::string(e.what());
+            }
+            return std::string("(no error)");
+        };
+        const std::string typo = message_of("baseline: {region_sise: 3.0}\n");
+        EXPECT_NE(typo.find(file + ": field 'baseline.region_sise': unknown field"), std::string::npos) << typo;
+        EXPECT_NE(typo.find("region_size"), std::string::npos) << typo;  // the fields it knows
+        const std::string wrong = message_of("loss: {tau: [1, 2]}\n");
+        EXPECT_NE(wrong.find(file + ": field 'loss.tau': wrong value"), std::string::npos) << wrong;
+        const std::string section = message_of("losses: {tau: 0.1}\n");
+        EXPECT_NE(section.find("field 'losses': unknown field"), std::string::npos) << section;
+        const std::string not_a_map = message_of("loss: 3\n");
+        EXPECT_NE(not_a_map.find("field 'loss': wrong type: expected a mapping"), std::string::npos) << not_a_map;
         std::ofstream(file) << "training: {method: jung-mask-contrast}\n";  // prototype terms still on
         EXPECT_THROW(loadTrainingConfig(file), InputError);
         fs::remove_all(dir);
