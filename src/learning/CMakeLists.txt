@@ -3,7 +3,7 @@
 # dataset reader, the trainer and the saved model, and the two baselines of Table I (autoencoder, V-STRONG with
 # SLIC region masks). Depends on LibTorch, OpenCV (core, imgproc, imgcodecs, ximgproc: SLIC),
 # yaml-cpp (private: config and model files) and the header-only trav/core/Error.h, trav/core/InputLimits.h and
-# src/common/YamlFile.h and src/common/AtomicFiles.h — nothing else of trav,
+# src/common/YamlFile.h, src/common/YamlFields.h and src/common/AtomicFiles.h — nothing else of trav,
 # so that it builds on its own against any LibTorch (Debian's 1.13 CPU, a 2.x CUDA one on a GPU machine):
 #   cmake -S src/learning -B build-learning-alone && cmake --build build-learning-alone
 cmake_minimum_required(VERSION 3.16)
