@@ -34,11 +34,12 @@ else
   # but only the suites that the ASan+UBSan job below does not run (TRAV_SLOW_TESTS' end-to-end tests in online/
   # and demos/, the installed-package consumer, the benchmarks' build) and those whose optimised build is what
   # they check (the OMPL-facing core, curves, plugin and planners suites, the command line and its bad-input
-  # catalogue and trav_process_tests: signals, a full disk, trav train --nproc 2); every other suite runs under
+  # catalogue and trav_process_tests: signals, a full disk, trav train --nproc 2; eval, for `trav eval`'s suite); every
+  # other suite runs under
   # ASan+UBSan only. Building the perception and learning suites
   # twice was ~8 of CI's 45 minutes.
   build_and_test release "" -DCMAKE_BUILD_TYPE=Release \
-    "-DTRAV_TEST_DIRS=core;curves;plugin;planners;online;demos;cli;consumer;benchmarks"
+    "-DTRAV_TEST_DIRS=core;curves;eval;plugin;planners;online;demos;cli;consumer;benchmarks"
   # kill -9 at seeded random moments of simulate, bev, train, train --resume and run, and a full disk (the long
   # form, with reproduce and 5 rounds: docs/RELIABILITY.md).
   echo "=== trav tests: faults ==="
@@ -50,8 +51,13 @@ if [ "$QUICK" -eq 0 ]; then
   # only: under ASan the first took 19 minutes (it passed), and each of their parts (simulator, dataset, trainer,
   # baselines, cost layer, CLI) has its own suite here.
   # One process per test executable here (TRAV_TEST_PROCESS_PER_EXECUTABLE): a process costs ~0.5 s under ASan.
+  # The command line is not built here (TRAV_BUILD_DEMOS=OFF): its suites (trav_cli_tests, trav_eval_cli_tests) run
+  # in Release above, where they ran anyway; under ASan they were ~100 trav processes, 267 s on the critical path of
+  # this stage on 2026-12-25 (passed clean), and the trav binary's compile. The libraries those processes run have
+  # their own suites here.
   build_and_test asan-ubsan "" -DCMAKE_BUILD_TYPE=RelWithDebInfo -DTRAV_SANITIZE=ON -DTRAV_TEST_DIRS= \
-    -DTRAV_BUILD_BENCHMARKS=OFF -DTRAV_INSTALL_TEST=OFF -DTRAV_SLOW_TESTS=OFF -DTRAV_TEST_PROCESS_PER_EXECUTABLE=ON
+    -DTRAV_BUILD_BENCHMARKS=OFF -DTRAV_BUILD_DEMOS=OFF -DTRAV_INSTALL_TEST=OFF -DTRAV_SLOW_TESTS=OFF \
+    -DTRAV_TEST_PROCESS_PER_EXECUTABLE=ON
   export TSAN_OPTIONS="halt_on_error=1:second_deadlock_stack=1:suppressions=$ROOT/tests/tsan.supp"
   # The threaded code: the cost layer's snapshots under concurrent publish and solve, planners on threads, and
   # the live layer updating on its own thread (obstacle detector beside it) while Hybrid-A* plans. Only the

@@ -1,7 +1,7 @@
 if(NOT TRAV_BUILD_DEMOS)
   return()
 endif()
-# SECONDS: the longest suite (~330 s as one process under ASan): started first.
+# SECONDS: the longest suite of the Release job (CI builds no command line under ASan: scripts/test.sh): started first.
 trav_add_test(trav_cli_tests SECONDS 300
   SOURCES CliTest.cpp BenchmarkRunnerTest.cpp
   LIBS trav_app trav::io)
