@@ -1312,9 +1312,9 @@ namespace trav::planners
         search.goal = goal;
         search.goal_region = dynamic_cast<const ob::GoalRegion *>(goal);
         // An ob::GoalState (exactly that class) is satisfied within its threshold of the space's distance,
-        // which for SE2 / Dubins / Reeds-Shepp spaces is never below the Euclidean distance: where the
-        // Euclidean distance exceeds the threshold and the best approximate distance so far, solving the
-        // curve for distanceGoal() can change nothing.
+        // which for SE2 / Dubins / Reeds-Shepp spaces is never below the Euclidean distance: reachesGoal()
+        // solves the curve only where that lower bound is within the threshold, and closestToPlainGoal() finds
+        // the approximate solution's node after the search.
         // (An SE2StateSpace's distance is the R2 distance times its subspace weight plus the weighted SO(2)
         // distance: a lower bound only while that weight is at least 1, OMPL's default.)
         const bool distance_above_euclidean =

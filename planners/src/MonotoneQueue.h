@@ -17,8 +17,8 @@ namespace trav::planners::detail
     /// A non-negative float orders like its bit pattern read as an unsigned integer, so the 32-bit radix heap
     /// applies: bucket 0 holds keys equal to the last key popped, bucket b > 0 those whose highest bit that
     /// differs from it is bit b - 1. push() is O(1); pop() redistributes the lowest non-empty bucket when
-    /// bucket 0 is empty, each entry moving down at most 32 times in all. Against a 4-ary heap the 2D
-    /// heuristic's searches spent about half as long in the queue (docs/BENCHMARKS.md).
+    /// bucket 0 is empty, each entry moving down at most 32 times in all. It replaced a 4-ary heap whose
+    /// siftDown alone was ~20 % of a typical car query (docs/BENCHMARKS.md).
     ///
     /// A key below the last key popped (a float rounding of g + h, a few ulps) is queued at the last key:
     /// the order is then off by those ulps, which the heuristic's relative slack (ObstacleHeuristic.cpp)
