@@ -165,7 +165,7 @@ namespace trav::app
             }
             void simulate(sim::Scenario scenario, unsigned seed, int frames, const fs::path &folder);
             void buildBev(const fs::path &drive_folder, const fs::path &out);
-            fs::path train(const learning::TrainingConfig &config, const fs::path &data, const std::string &name);
+            fs::path train(const learning::TrainingConfig &config, const std::vector<fs::path> &data, const std::string &name);
             fs::path runOurs(const fs::path &drive_folder, const fs::path &model, const std::string &name,
                              online::PrototypeMode mode, bool obstacle_override);
             fs::path predict(const fs::path &data, const fs::path &model, const std::string &name);
@@ -220,7 +220,8 @@ namespace trav::app
             commands_.push_back("trav bev --drive " + shown(drive_folder) + " --out " + shown(out));
         }
 
-        fs::path Reproduction::train(const learning::TrainingConfig &config, const fs::path &data, const std::string &name)
+        fs::path Reproduction::train(const learning::TrainingConfig &config, const std::vector<fs::path> &data,
+                                     const std::string &name)
         {
             step("train " + name + " (" + learning::toString(config.method) + ")");
             const fs::path config_file = root_ / "configs" / (name + ".yaml");
@@ -228,7 +229,14 @@ namespace trav::app
             io::writeTextFileAtomically(config_file.string(), learning::toYaml(config));
             const fs::path out = root_ / "models" / name;
             fs::create_directories(out);
-            learning::Trainer trainer(config, {data.string()}, out.string(), options_.device);
+            std::vector<std::string> folders;
+            std::string data_flags;
+            for (const fs::path &folder : data)
+            {
+                folders.push_back(folder.string());
+                data_flags += " --data " + shown(folder);
+            }
+            learning::Trainer trainer(config, folders, out.string(), options_.device);
             const learning::TrainingResult result = trainer.run(false);
             if (result.diverged)
                 throw InputError("trav reproduce: training " + name + " diverged: " + result.message);
@@ -239,12 +247,11 @@ namespace trav::app
                 prototypes.seed = config.seed;
                 if (config.method == TrainingMethod::JungMaskContrast)
                     prototypes.prototypes = 1;  // V-STRONG: the mean trajectory feature
-                online::saveTrainingSetPrototypes(online::trainingPrototypes(out.string(), {data.string()}, prototypes),
+                online::saveTrainingSetPrototypes(online::trainingPrototypes(out.string(), folders, prototypes),
                                                   out.string());
             }
             io::markComplete(out.string());
-            commands_.push_back("trav train --data " + shown(data) + " --config " + shown(config_file) + " --out " +
-                                shown(out));
+            commands_.push_back("trav train" + data_flags + " --config " + shown(config_file) + " --out " + shown(out));
             return out;
         }
 
@@ -328,26 +335,29 @@ namespace trav::app
             const bool ablations =
                 options_.ablations && has(sim::Scenario::OffroadSummer) && has(sim::Scenario::OffroadWinter);
             const int n = static_cast<int>(options_.scenarios.size());
-            // Per scenario: 2 drives, 2 BEV folders, 3 trainings, 2 predictions, 2 runs; ablations: 4 trainings,
-            // 6 runs.
-            steps_ = n * 11 + (ablations ? 10 : 0);
+            // Per scenario: 2 drives, 2 BEV folders, 2 predictions, 2 runs; 3 trainings on all scenarios' training
+            // drives; ablations: 5 trainings, 6 runs.
+            steps_ = n * 8 + 3 + (ablations ? 11 : 0);
 
             const learning::TrainingConfig &base = scale_.config;
-            fs::path summer_ours;
+            std::vector<fs::path> training_bevs;
             for (const sim::Scenario scenario : options_.scenarios)
             {
-                const std::string name = sim::toString(scenario);
                 simulate(scenario, options_.train_seed, scale_.train_frames, drive(scenario, "train"));
                 simulate(scenario, options_.test_seed, scale_.test_frames, drive(scenario, "test"));
                 buildBev(drive(scenario, "train"), bev(scenario, "train"));
                 buildBev(drive(scenario, "test"), bev(scenario, "test"));
-                const fs::path ours = train(methodConfig(base, TrainingMethod::Trav), bev(scenario, "train"), name + "-ours");
-                const fs::path schmid = train(methodConfig(base, TrainingMethod::SchmidAutoencoder), bev(scenario, "train"),
-                                              name + "-schmid");
-                const fs::path jung = train(methodConfig(base, TrainingMethod::JungMaskContrast), bev(scenario, "train"),
-                                            name + "-jung");
-                if (scenario == sim::Scenario::OffroadSummer)
-                    summer_ours = ours;
+                training_bevs.push_back(bev(scenario, "train"));
+            }
+            // Table I: each method trains once on the training drives of every scenario (as a user trains on all
+            // the drives they have), the same frames, config and step budget for all three, and is tested on each
+            // scenario's test world (another seed: never trained or tuned on).
+            const fs::path ours = train(methodConfig(base, TrainingMethod::Trav), training_bevs, "ours");
+            const fs::path schmid = train(methodConfig(base, TrainingMethod::SchmidAutoencoder), training_bevs, "schmid");
+            const fs::path jung = train(methodConfig(base, TrainingMethod::JungMaskContrast), training_bevs, "jung");
+            for (const sim::Scenario scenario : options_.scenarios)
+            {
+                const std::string name = sim::toString(scenario);
                 const fs::path test_drive = drive(scenario, "test");
                 const fs::path p_schmid = predict(bev(scenario, "test"), schmid, name + "-schmid");
                 const fs::path p_jung = predict(bev(scenario, "test"), jung, name + "-jung");
@@ -379,10 +389,13 @@ namespace trav::app
                     c.loss.use_unlabel = terms.l3;
                     std::string id = std::string("ablation-") + terms.name;
                     std::replace(id.begin(), id.end(), '+', '_');
-                    const fs::path model = train(c, bev(sim::Scenario::OffroadSummer, "train"), id);
+                    const fs::path model = train(c, {bev(sim::Scenario::OffroadSummer, "train")}, id);
                     const fs::path run = runOurs(winter, model, id, online::PrototypeMode::Adaptive, false);
                     score("II", sim::Scenario::OffroadWinter, terms.name, winter, run);
                 }
+                const fs::path summer_ours =
+                    train(methodConfig(base, TrainingMethod::Trav), {bev(sim::Scenario::OffroadSummer, "train")},
+                          "ablation-L1_L2_L3");
                 const fs::path fixed =
                     runOurs(winter, summer_ours, "ablation-L1_L2_L3-fixed", online::PrototypeMode::Fixed, false);
                 const fs::path adaptive =
@@ -492,7 +505,10 @@ namespace trav::app
                   "threshold F1, precision, recall, FPR, FNR; coverage = scored / labelled cells. Best per block in bold "
                   "(lowest for FPR, FNR).\n\n";
             const char *header = " AUROC | AP | F1 | Precision | Recall | FPR | FNR | coverage |\n";
-            md << "## Table I: methods x scenarios\n\n| Scenario | Method |" << header
+            md << "## Table I: methods x scenarios\n\nEach method trained once on the training drives of all the scenarios "
+                  "below (the same frames, config and steps for the three), tested on each scenario's test world.\n\n"
+                  "| Scenario | Method |"
+               << header
                << "| --- | --- | --- | --- | --- | --- | --- | --- | --- | --- |\n";
             for (const sim::Scenario scenario : options_.scenarios)
             {

@@ -64,6 +64,18 @@ namespace trav::app
         // wrote in), and every folder they wrote is complete, so that the next command of the list accepts it.
         EXPECT_EQ(report.find(".partial-"), std::string::npos);
         EXPECT_NE(report.find("trav bev --drive " + (out / "drives").string()), std::string::npos);
+        // Table I's methods train once, each on the training drives of all four scenarios.
+        std::string all_training_drives;
+        for (const char *scenario : {"paved", "mountain-road", "offroad-summer", "offroad-winter"})
+            all_training_drives += " --data " + (out / "bev" / (std::string(scenario) + "-train")).string();
+        for (const char *model : {"ours", "schmid", "jung"})
+        {
+            EXPECT_NE(report.find("trav train" + all_training_drives + " --config " + (out / "configs").string() + "/" +
+                                  model + ".yaml"),
+                      std::string::npos)
+                << model;
+            EXPECT_TRUE(fs::is_regular_file(out / "models" / model / "model.yaml")) << model;
+        }
         for (const char *kind : {"drives", "bev", "models", "runs"})
             for (const auto &entry : fs::directory_iterator(out / kind))
                 EXPECT_TRUE(fs::is_regular_file(entry.path() / "trav.complete")) << entry.path();
