@@ -4,10 +4,11 @@
 # Differences from configs/paper.yaml: ResNet-18 at half width, 16 epochs of at most 50 batches (four drives of
 # 100 frames give ~80 an epoch) with early stopping, E = 4, smaller K-means levels and queues, fewer pixels per
 # batch, a larger learning rate for the short run. RGB + geometry input: on four test drives never trained on, RGB
-# alone scored AUROC 0.33-0.62 and RGB + geometry 0.83-0.91 (docs/BENCHMARKS.md, "Which cpu.yaml"). Not the paper's: loss.colour_invariance 1, because a
-# forward camera colours only a third of the BEV while the wheels' prototypes always come from coloured cells
-# (test worlds never trained on: offroad-winter AUROC 0.794 -> 0.876, paved 0.887 -> 0.878, offroad-summer 0.885 ->
-# 0.878; docs/BENCHMARKS.md, "Colour the camera did not see"). It runs the network twice per step.
+# alone scored AUROC 0.33-0.62 and RGB + geometry 0.83-0.91 (docs/BENCHMARKS.md, "Which cpu.yaml"). Not the
+# paper's: loss.colour_invariance 1, because a forward camera colours only a third of the BEV while the wheels'
+# prototypes always come from coloured cells (test worlds never trained on: offroad-winter AUROC 0.794 -> 0.876,
+# paved 0.887 -> 0.878, offroad-summer 0.885 -> 0.878; docs/BENCHMARKS.md, "Colour the camera did not see"). It
+# runs the network twice per step.
 network:
   backbone: resnet18
   input_channels: rgb+geometry
