@@ -34,10 +34,9 @@ else
   # but only the suites that the ASan+UBSan job below does not run (TRAV_SLOW_TESTS' end-to-end tests in online/
   # and demos/, the installed-package consumer, the benchmarks' build) and those whose optimised build is what
   # they check (the OMPL-facing core, curves, plugin and planners suites, the command line and its bad-input
-  # catalogue and trav_process_tests: signals, a full disk, trav train --nproc 2; eval, for `trav eval`'s suite); every
-  # other suite runs under
-  # ASan+UBSan only. Building the perception and learning suites
-  # twice was ~8 of CI's 45 minutes.
+  # catalogue and trav_process_tests: signals, a full disk, trav train --nproc 2), and eval's (its
+  # trav_eval_cli_tests needs the command line, which the ASan+UBSan job does not build); every other suite runs
+  # under ASan+UBSan only. Building the perception and learning suites twice was ~8 of CI's 45 minutes.
   build_and_test release "" -DCMAKE_BUILD_TYPE=Release \
     "-DTRAV_TEST_DIRS=core;curves;eval;plugin;planners;online;demos;cli;consumer;benchmarks"
   # kill -9 at seeded random moments of simulate, bev, train, train --resume and run, and a full disk (the long

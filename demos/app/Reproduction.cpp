@@ -165,7 +165,8 @@ namespace trav::app
             }
             void simulate(sim::Scenario scenario, unsigned seed, int frames, const fs::path &folder);
             void buildBev(const fs::path &drive_folder, const fs::path &out);
-            fs::path train(const learning::TrainingConfig &config, const std::vector<fs::path> &data, const std::string &name);
+            fs::path train(const learning::TrainingConfig &config, const std::vector<fs::path> &data,
+                           const std::string &name);
             fs::path runOurs(const fs::path &drive_folder, const fs::path &model, const std::string &name,
                              online::PrototypeMode mode, bool obstacle_override);
             fs::path predict(const fs::path &data, const fs::path &model, const std::string &name);
@@ -353,7 +354,8 @@ namespace trav::app
             // the drives they have), the same frames, config and step budget for all three, and is tested on each
             // scenario's test world (another seed: never trained or tuned on).
             const fs::path ours = train(methodConfig(base, TrainingMethod::Trav), training_bevs, "ours");
-            const fs::path schmid = train(methodConfig(base, TrainingMethod::SchmidAutoencoder), training_bevs, "schmid");
+            const fs::path schmid =
+                train(methodConfig(base, TrainingMethod::SchmidAutoencoder), training_bevs, "schmid");
             const fs::path jung = train(methodConfig(base, TrainingMethod::JungMaskContrast), training_bevs, "jung");
             for (const sim::Scenario scenario : options_.scenarios)
             {
